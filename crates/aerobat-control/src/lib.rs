@@ -1,0 +1,1 @@
+//! aerobat-control (under construction).

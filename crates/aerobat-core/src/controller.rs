@@ -1,0 +1,111 @@
+//! The controller seam: a continuous-time feedback, static (`State = ()`) or dynamic (with its
+//! own state, e.g. the dynamic feedback's ξ = (f/m, ḟ/m)), that maps the measured rigid-body
+//! state and a reference sample to a wrench, the derivative of its own state and diagnostics —
+//! or to a typed [`ControlError`] on a singular configuration. No NaN ever leaves a controller.
+
+use nalgebra::Vector3;
+
+use crate::reference::ReferenceSample;
+use crate::rigid_body::{RigidBodyState, Wrench};
+use crate::state::State;
+
+/// Which singular set a control law met.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Singularity {
+    /// Thrust (commanded or internal ξ₁) at zero: free fall, intrinsic to the quadrotor.
+    FreeFall,
+    /// Body thrust axis antipodal to the reference one, D_zᶻ = −1 (the tilt–twist decomposition).
+    AntipodalThrust,
+    /// Body thrust axis orthogonal to the reference one, D_zᶻ = 0 (the quasi-static thrust solve).
+    OrthogonalThrust,
+    /// Body thrust axis horizontal in the world, R_zᶻ = 0 (inertial-frame feedback linearization).
+    HorizontalThrust,
+    /// Euler-angle gimbal lock (pitch ±90° for ZYX angles).
+    GimbalLock,
+    /// The controller's heading construction is undefined (e.g. b₃ ∥ b₁ desired).
+    HeadingUndefined,
+}
+
+impl core::fmt::Display for Singularity {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            Self::FreeFall => "free fall (zero thrust)",
+            Self::AntipodalThrust => "thrust axis antipodal to the reference (D_zz = -1)",
+            Self::OrthogonalThrust => "thrust axis orthogonal to the reference (D_zz = 0)",
+            Self::HorizontalThrust => "thrust axis horizontal (R_zz = 0)",
+            Self::GimbalLock => "Euler-angle gimbal lock (pitch = ±90°)",
+            Self::HeadingUndefined => "heading construction undefined",
+        })
+    }
+}
+
+/// Why a controller could not produce a command.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ControlError {
+    /// The state lies on (or within the configured margin of) a singular set of the law.
+    #[error("singular configuration: {singularity} (margin {margin:e})")]
+    Singular {
+        /// Which singular set.
+        singularity: Singularity,
+        /// Distance to it in the law's own measure (documented by each controller).
+        margin: f64,
+    },
+    /// An input (state, controller state or reference) is NaN or infinite.
+    #[error("non-finite {what}")]
+    NonFinite {
+        /// Which input.
+        what: &'static str,
+    },
+}
+
+/// What a controller reports on every evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Diagnostics {
+    /// Tilt error α = ∠(ē_z, e_z) ∈ [0, π], rad.
+    pub tilt_angle: f64,
+    /// Twist error δ ∈ (−π, π] of D = P·Δ (0 where undefined, at α = π), rad.
+    pub twist_angle: f64,
+    /// D_zᶻ = ⟨ē_z, e_z⟩.
+    pub thrust_axis_alignment: f64,
+    /// Distance to free fall: the specific thrust (ξ₁, or f/m) the law uses, m/s².
+    pub free_fall_margin: f64,
+    /// Distance to the law's own singular set (1 + D_zᶻ for the dynamic feedback, D_zᶻ for the
+    /// quasi-static one, R_zᶻ for the inertial one, cos(pitch) for Euler angles).
+    pub singularity_margin: f64,
+    /// d̄ = R_Rᵀ (r − r_R), the position error in reference coordinates, m.
+    pub position_error_reference: Vector3<f64>,
+}
+
+/// One controller evaluation: the wrench command, the derivative of the controller's own state,
+/// and diagnostics.
+#[derive(Debug, Clone)]
+pub struct ControlOutput<Z: State> {
+    /// Commanded thrust and body torque.
+    pub wrench: Wrench,
+    /// dz/dt of the controller state.
+    pub state_derivative: Z::Tangent,
+    /// Diagnostics of this evaluation.
+    pub diagnostics: Diagnostics,
+}
+
+/// A continuous-time feedback law. Systems are immutable (`&self`); the simulator owns `z`.
+pub trait Controller {
+    /// The controller's own state (`()` for static feedback).
+    type State: State;
+    /// The controller state to start from at time `t` (s), state `x` and reference `r`.
+    fn initial_state(&self, t: f64, x: &RigidBodyState, r: &ReferenceSample) -> Self::State;
+    /// Evaluates the law. Must not allocate or panic; never returns NaN.
+    fn evaluate(
+        &self,
+        t: f64,
+        x: &RigidBodyState,
+        z: &Self::State,
+        r: &ReferenceSample,
+    ) -> Result<ControlOutput<Self::State>, ControlError>;
+    /// Advances the controller state over a hold interval `h` with the command of `output` held
+    /// (sampled-data mode). The default is one explicit Euler step `z ⊕ h·dz`; controllers whose
+    /// state is a chain of integrators override it with the exact update.
+    fn advance_held(&self, z: &Self::State, output: &ControlOutput<Self::State>, h: f64) -> Self::State {
+        z.retract(&output.state_derivative, h)
+    }
+}

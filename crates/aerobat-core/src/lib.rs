@@ -1,0 +1,38 @@
+//! Vocabulary types and trait seams of aerobat, and no algorithms: the rigid-body state and its
+//! parameters, the wrench, the reference sample a planner hands to a controller, and the traits
+//! [`State`]/[`Tangent`] (what an integrator advances), [`Reference`], [`Plant`] and
+//! [`Controller`] through which the planning, plant, control and simulation crates meet.
+//!
+//! Conventions (docs/conventions.md): SI units, world z up, `world_from_body` = R with the body
+//! axes as columns, `omega_body` = ω with Ṙ = R·hat(ω).
+
+mod controller;
+mod plant;
+mod reference;
+mod rigid_body;
+mod state;
+
+pub use controller::{ControlError, ControlOutput, Controller, Diagnostics, Singularity};
+pub use plant::{Actuation, Plant};
+pub use reference::{Reference, ReferenceError, ReferenceSample};
+pub use rigid_body::{ParamError, RigidBodyParams, RigidBodyState, RigidBodyTangent, Wrench};
+pub use state::{State, Tangent};
+
+use nalgebra::Vector3;
+
+/// Standard gravitational acceleration magnitude, m/s² (the value the paper's scenario uses).
+pub const STANDARD_GRAVITY: f64 = 9.81;
+
+/// The default gravity vector in world coordinates, (0, 0, −9.81) m/s².
+///
+/// # Example
+/// ```
+/// assert_eq!(aerobat_core::standard_gravity().z, -9.81);
+/// ```
+#[must_use]
+pub fn standard_gravity() -> Vector3<f64> {
+    Vector3::new(0.0, 0.0, -STANDARD_GRAVITY)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,48 @@
+//! The plant seam: a vehicle model with its own state (the rigid body, plus e.g. rotor forces
+//! when motors lag) that turns a commanded wrench into a state derivative, and reports what its
+//! actuators actually applied.
+
+use crate::rigid_body::{RigidBodyState, Wrench};
+use crate::state::State;
+
+/// What the actuators actually apply for a commanded wrench: the applied wrench, the four rotor
+/// forces, and how far saturation cut the command.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Actuation {
+    /// The wrench the rotors produce (equal to the command when nothing saturates and motors
+    /// do not lag).
+    pub wrench: Wrench,
+    /// Rotor forces F₁…F₄, N (numbering of docs/conventions.md).
+    pub rotor_forces: [f64; 4],
+    /// The largest amount by which a rotor force of the unconstrained allocation lay outside
+    /// its limits, N; 0 when nothing saturated.
+    pub saturation: f64,
+}
+
+impl Actuation {
+    /// `true` when a rotor limit cut the command.
+    #[must_use]
+    pub fn is_saturated(&self) -> bool {
+        self.saturation > 0.0
+    }
+}
+
+/// A vehicle model Σ: systems are immutable (`&self`); the simulator owns the state.
+pub trait Plant {
+    /// The plant's state (at least the rigid body).
+    type State: State;
+    /// The plant state for a rigid-body state, with actuator states (if any) at equilibrium
+    /// with `wrench_cmd`.
+    fn initial_state(&self, rigid_body: &RigidBodyState, wrench_cmd: &Wrench) -> Self::State;
+    /// ẋ at time `t` (s) under the commanded wrench. Must not allocate or panic.
+    fn derivative(
+        &self,
+        t: f64,
+        x: &Self::State,
+        wrench_cmd: &Wrench,
+    ) -> <Self::State as State>::Tangent;
+    /// The rigid-body part of the state (what full-state feedback measures).
+    fn rigid_body(&self, x: &Self::State) -> RigidBodyState;
+    /// What the actuators apply at state `x` for the commanded wrench.
+    fn actuation(&self, t: f64, x: &Self::State, wrench_cmd: &Wrench) -> Actuation;
+}

@@ -1,0 +1,325 @@
+//! The rigid body: its state (position, velocity, attitude, body angular velocity), the tangent
+//! an integrator advances it with, its validated mass properties, and the wrench (collective
+//! thrust along body z and body torque) that plants take and controllers produce.
+
+use nalgebra::{Matrix3, Rotation3, SymmetricEigen, Vector3};
+
+use crate::state::{State, Tangent};
+
+/// The state of a rigid body: `position_world` r, `velocity_world` v = ṙ, `world_from_body` R
+/// (columns are the body axes in world coordinates) and `omega_body` ω with Ṙ = R·hat(ω).
+///
+/// # Example
+/// ```
+/// use aerobat_core::RigidBodyState;
+/// use nalgebra::Vector3;
+/// let x = RigidBodyState::at_rest(Vector3::new(1.0, 2.0, 3.0));
+/// assert_eq!(x.velocity_world, Vector3::zeros());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidBodyState {
+    /// Position of the center of mass, world coordinates, m.
+    pub position_world: Vector3<f64>,
+    /// Velocity of the center of mass, world coordinates, m/s.
+    pub velocity_world: Vector3<f64>,
+    /// Attitude R: body coordinates → world coordinates.
+    pub world_from_body: Rotation3<f64>,
+    /// Angular velocity ω in body coordinates, rad/s.
+    pub omega_body: Vector3<f64>,
+}
+
+impl RigidBodyState {
+    /// A state from its four parts.
+    #[must_use]
+    pub fn new(
+        position_world: Vector3<f64>,
+        velocity_world: Vector3<f64>,
+        world_from_body: Rotation3<f64>,
+        omega_body: Vector3<f64>,
+    ) -> Self {
+        Self {
+            position_world,
+            velocity_world,
+            world_from_body,
+            omega_body,
+        }
+    }
+
+    /// At rest at `position_world`, level (R = I), not rotating.
+    #[must_use]
+    pub fn at_rest(position_world: Vector3<f64>) -> Self {
+        Self::new(
+            position_world,
+            Vector3::zeros(),
+            Rotation3::identity(),
+            Vector3::zeros(),
+        )
+    }
+
+    /// The body thrust axis R·e_z in world coordinates.
+    #[must_use]
+    #[inline]
+    pub fn thrust_axis_world(&self) -> Vector3<f64> {
+        self.world_from_body.matrix().column(2).into_owned()
+    }
+}
+
+/// The tangent of [`RigidBodyState`]: ṙ, v̇, the body rotation rate (R ⊕ h·θ = R·exp(h·hat θ))
+/// and ω̇.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidBodyTangent {
+    /// ṙ, world coordinates, m/s.
+    pub velocity_world: Vector3<f64>,
+    /// v̇, world coordinates, m/s².
+    pub acceleration_world: Vector3<f64>,
+    /// Rotation rate in body coordinates (right-trivialized: Ṙ = R·hat(ω)), rad/s.
+    pub omega_body: Vector3<f64>,
+    /// ω̇ in body coordinates, rad/s².
+    pub angular_acceleration_body: Vector3<f64>,
+}
+
+impl Tangent for RigidBodyTangent {
+    #[inline]
+    fn scale(&mut self, a: f64) {
+        self.velocity_world *= a;
+        self.acceleration_world *= a;
+        self.omega_body *= a;
+        self.angular_acceleration_body *= a;
+    }
+    #[inline]
+    fn add_scaled(&mut self, a: f64, other: &Self) {
+        self.velocity_world.axpy(a, &other.velocity_world, 1.0);
+        self.acceleration_world.axpy(a, &other.acceleration_world, 1.0);
+        self.omega_body.axpy(a, &other.omega_body, 1.0);
+        self.angular_acceleration_body
+            .axpy(a, &other.angular_acceleration_body, 1.0);
+    }
+    /// Zero on the vector parts, the so(3) bracket `a × b` on the rotation part.
+    #[inline]
+    fn bracket(&self, other: &Self) -> Self {
+        Self {
+            velocity_world: Vector3::zeros(),
+            acceleration_world: Vector3::zeros(),
+            omega_body: self.omega_body.cross(&other.omega_body),
+            angular_acceleration_body: Vector3::zeros(),
+        }
+    }
+    #[inline]
+    fn is_finite(&self) -> bool {
+        [
+            &self.velocity_world,
+            &self.acceleration_world,
+            &self.omega_body,
+            &self.angular_acceleration_body,
+        ]
+        .iter()
+        .all(|v| v.iter().all(|c| c.is_finite()))
+    }
+}
+
+impl State for RigidBodyState {
+    type Tangent = RigidBodyTangent;
+    /// r + h·ṙ, v + h·v̇, R·exp(h·hat θ), ω + h·ω̇.
+    #[inline]
+    fn retract(&self, dx: &RigidBodyTangent, h: f64) -> Self {
+        Self {
+            position_world: self.position_world + dx.velocity_world * h,
+            velocity_world: self.velocity_world + dx.acceleration_world * h,
+            world_from_body: self.world_from_body * aerobat_so3::exp(&(dx.omega_body * h)),
+            omega_body: self.omega_body + dx.angular_acceleration_body * h,
+        }
+    }
+    #[inline]
+    fn is_finite(&self) -> bool {
+        [&self.position_world, &self.velocity_world, &self.omega_body]
+            .iter()
+            .all(|v| v.iter().all(|c| c.is_finite()))
+            && self.world_from_body.matrix().iter().all(|c| c.is_finite())
+    }
+    /// One Newton step of the polar decomposition, R ← R·(3I − RᵀR)/2, which squares the
+    /// distance of R from SO(3).
+    #[inline]
+    fn normalize(&mut self) {
+        let r = self.world_from_body.matrix();
+        let correction = (Matrix3::identity() * 3.0 - r.transpose() * r) * 0.5;
+        self.world_from_body = Rotation3::from_matrix_unchecked(r * correction);
+    }
+}
+
+/// The collective thrust f along body z (N) and the body torque τ (N·m).
+///
+/// # Example
+/// ```
+/// use aerobat_core::Wrench;
+/// let w = Wrench::thrust_only(7.848);
+/// assert_eq!(w.torque_body.norm(), 0.0);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Wrench {
+    /// Collective thrust along body e_z, N.
+    pub thrust: f64,
+    /// Torque in body coordinates, N·m.
+    pub torque_body: Vector3<f64>,
+}
+
+impl Wrench {
+    /// A wrench from thrust and body torque.
+    #[must_use]
+    pub fn new(thrust: f64, torque_body: Vector3<f64>) -> Self {
+        Self {
+            thrust,
+            torque_body,
+        }
+    }
+
+    /// Thrust and no torque.
+    #[must_use]
+    pub fn thrust_only(thrust: f64) -> Self {
+        Self::new(thrust, Vector3::zeros())
+    }
+
+    /// `true` when thrust and torque are finite.
+    #[must_use]
+    pub fn is_finite(&self) -> bool {
+        self.thrust.is_finite() && self.torque_body.iter().all(|c| c.is_finite())
+    }
+}
+
+/// Invalid rigid-body parameters.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ParamError {
+    /// A parameter is NaN or infinite.
+    #[error("{name} is not finite")]
+    NonFinite {
+        /// The parameter.
+        name: &'static str,
+    },
+    /// A parameter that must be positive is not.
+    #[error("{name} must be positive, got {value}")]
+    NonPositive {
+        /// The parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The inertia matrix is not symmetric.
+    #[error("inertia is not symmetric (max |Θ - Θᵀ| = {asymmetry:e} kg·m²)")]
+    InertiaNotSymmetric {
+        /// Largest absolute asymmetry.
+        asymmetry: f64,
+    },
+    /// The inertia matrix is not positive definite.
+    #[error("inertia is not positive definite (smallest eigenvalue {min_eigenvalue:e} kg·m²)")]
+    InertiaNotPositiveDefinite {
+        /// Smallest eigenvalue.
+        min_eigenvalue: f64,
+    },
+    /// The principal moments violate the triangle inequality (no physical body has them).
+    #[error("principal moments {moments:?} violate the triangle inequality (each must be at most the sum of the other two)")]
+    InertiaTriangleInequality {
+        /// Principal moments, ascending.
+        moments: [f64; 3],
+    },
+}
+
+/// Validated mass properties: mass m > 0 and a symmetric positive-definite inertia Θ (body
+/// coordinates) whose principal moments satisfy the triangle inequality. Θ⁻¹ is computed once.
+///
+/// # Example
+/// ```
+/// use aerobat_core::RigidBodyParams;
+/// use approx::assert_relative_eq;
+/// use nalgebra::{Matrix3, Vector3};
+/// let p = RigidBodyParams::new(0.8, Matrix3::from_diagonal(&Vector3::new(0.005, 0.005, 0.009)))?;
+/// assert_relative_eq!(p.inertia() * p.inertia_inverse(), Matrix3::identity(), epsilon = 1e-12);
+/// # Ok::<(), aerobat_core::ParamError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidBodyParams {
+    mass: f64,
+    inertia: Matrix3<f64>,
+    inertia_inverse: Matrix3<f64>,
+}
+
+impl RigidBodyParams {
+    /// Validates mass (kg) and inertia (kg·m², body coordinates).
+    pub fn new(mass: f64, inertia: Matrix3<f64>) -> Result<Self, ParamError> {
+        if !mass.is_finite() {
+            return Err(ParamError::NonFinite { name: "mass" });
+        }
+        if mass <= 0.0 {
+            return Err(ParamError::NonPositive {
+                name: "mass",
+                value: mass,
+            });
+        }
+        if !inertia.iter().all(|v| v.is_finite()) {
+            return Err(ParamError::NonFinite { name: "inertia" });
+        }
+        let scale = inertia.amax();
+        let asymmetry = (inertia - inertia.transpose()).amax();
+        if asymmetry > 1e-12 * scale.max(f64::MIN_POSITIVE) {
+            return Err(ParamError::InertiaNotSymmetric { asymmetry });
+        }
+        let eigen = SymmetricEigen::new(inertia);
+        let mut moments = [
+            eigen.eigenvalues[0],
+            eigen.eigenvalues[1],
+            eigen.eigenvalues[2],
+        ];
+        moments.sort_by(f64::total_cmp);
+        if !(moments[0] > 0.0) {
+            return Err(ParamError::InertiaNotPositiveDefinite {
+                min_eigenvalue: moments[0],
+            });
+        }
+        if moments[2] > (moments[0] + moments[1]) * (1.0 + 1e-12) {
+            return Err(ParamError::InertiaTriangleInequality { moments });
+        }
+        let inertia_inverse = inertia
+            .try_inverse()
+            .ok_or(ParamError::InertiaNotPositiveDefinite {
+                min_eigenvalue: moments[0],
+            })?;
+        Ok(Self {
+            mass,
+            inertia,
+            inertia_inverse,
+        })
+    }
+
+    /// Validates mass and a diagonal inertia `[Ixx, Iyy, Izz]`.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_core::{ParamError, RigidBodyParams};
+    /// assert!(matches!(RigidBodyParams::diagonal(-1.0, [1.0, 1.0, 1.0]), Err(ParamError::NonPositive { .. })));
+    /// ```
+    pub fn diagonal(mass: f64, moments: [f64; 3]) -> Result<Self, ParamError> {
+        Self::new(
+            mass,
+            Matrix3::from_diagonal(&Vector3::new(moments[0], moments[1], moments[2])),
+        )
+    }
+
+    /// Mass m, kg.
+    #[must_use]
+    #[inline]
+    pub fn mass(&self) -> f64 {
+        self.mass
+    }
+
+    /// Inertia Θ in body coordinates, kg·m².
+    #[must_use]
+    #[inline]
+    pub fn inertia(&self) -> &Matrix3<f64> {
+        &self.inertia
+    }
+
+    /// Θ⁻¹, computed at construction.
+    #[must_use]
+    #[inline]
+    pub fn inertia_inverse(&self) -> &Matrix3<f64> {
+        &self.inertia_inverse
+    }
+}

@@ -1,0 +1,129 @@
+//! The integration seam: a [`State`] lives on a manifold (here products of vector spaces and
+//! SO(3)) and is advanced by `x ⊕ h·dx`; its [`Tangent`] is a vector space with a Lie bracket,
+//! which a Lie-group Runge–Kutta method (RKMK) needs for its commutator corrections.
+//! Implemented for `()`, nalgebra fixed-size vectors and tuples of states.
+
+use core::fmt::Debug;
+
+use nalgebra::SVector;
+
+/// A tangent vector of a [`State`]: a vector space with a Lie bracket.
+///
+/// For vector-space states the bracket is zero; for a rotation advanced on the right,
+/// `R ⊕ h·θ = R·exp(h·hat θ)`, it is the cross product of the body increments.
+pub trait Tangent: Clone + Debug {
+    /// `self ← a·self`.
+    fn scale(&mut self, a: f64);
+    /// `self ← self + a·other`.
+    fn add_scaled(&mut self, a: f64, other: &Self);
+    /// The Lie bracket `[self, other]` of the tangent algebra.
+    #[must_use]
+    fn bracket(&self, other: &Self) -> Self;
+    /// `true` when every component is finite.
+    fn is_finite(&self) -> bool;
+}
+
+/// A value an explicit integrator can advance on its manifold: `x ⊕ h·dx`.
+pub trait State: Clone + Debug {
+    /// The tangent (increment) type.
+    type Tangent: Tangent;
+    /// `x ⊕ h·dx`.
+    #[must_use]
+    fn retract(&self, dx: &Self::Tangent, h: f64) -> Self;
+    /// `true` when every component is finite.
+    fn is_finite(&self) -> bool;
+    /// Removes rounding drift off the manifold (e.g. re-orthonormalizes a rotation). Integrators
+    /// call it once per step; it must not change a state that is on the manifold beyond rounding.
+    fn normalize(&mut self) {}
+}
+
+impl Tangent for () {
+    fn scale(&mut self, _: f64) {}
+    fn add_scaled(&mut self, _: f64, _: &Self) {}
+    fn bracket(&self, _: &Self) -> Self {}
+    fn is_finite(&self) -> bool {
+        true
+    }
+}
+
+impl State for () {
+    type Tangent = ();
+    fn retract(&self, _: &(), _: f64) -> Self {}
+    fn is_finite(&self) -> bool {
+        true
+    }
+}
+
+impl<const N: usize> Tangent for SVector<f64, N> {
+    #[inline]
+    fn scale(&mut self, a: f64) {
+        *self *= a;
+    }
+    #[inline]
+    fn add_scaled(&mut self, a: f64, other: &Self) {
+        self.axpy(a, other, 1.0);
+    }
+    #[inline]
+    fn bracket(&self, _: &Self) -> Self {
+        Self::zeros()
+    }
+    #[inline]
+    fn is_finite(&self) -> bool {
+        self.iter().all(|v| v.is_finite())
+    }
+}
+
+impl<const N: usize> State for SVector<f64, N> {
+    type Tangent = SVector<f64, N>;
+    #[inline]
+    fn retract(&self, dx: &Self::Tangent, h: f64) -> Self {
+        self + dx * h
+    }
+    #[inline]
+    fn is_finite(&self) -> bool {
+        self.iter().all(|v| v.is_finite())
+    }
+}
+
+macro_rules! tuple_impls {
+    ($($name:ident : $idx:tt),+) => {
+        impl<$($name: Tangent),+> Tangent for ($($name,)+) {
+            #[inline]
+            fn scale(&mut self, a: f64) {
+                $(self.$idx.scale(a);)+
+            }
+            #[inline]
+            fn add_scaled(&mut self, a: f64, other: &Self) {
+                $(self.$idx.add_scaled(a, &other.$idx);)+
+            }
+            #[inline]
+            fn bracket(&self, other: &Self) -> Self {
+                ($(self.$idx.bracket(&other.$idx),)+)
+            }
+            #[inline]
+            fn is_finite(&self) -> bool {
+                true $(&& self.$idx.is_finite())+
+            }
+        }
+
+        impl<$($name: State),+> State for ($($name,)+) {
+            type Tangent = ($($name::Tangent,)+);
+            #[inline]
+            fn retract(&self, dx: &Self::Tangent, h: f64) -> Self {
+                ($(self.$idx.retract(&dx.$idx, h),)+)
+            }
+            #[inline]
+            fn is_finite(&self) -> bool {
+                true $(&& self.$idx.is_finite())+
+            }
+            #[inline]
+            fn normalize(&mut self) {
+                $(self.$idx.normalize();)+
+            }
+        }
+    };
+}
+
+tuple_impls!(A: 0, B: 1);
+tuple_impls!(A: 0, B: 1, C: 2);
+tuple_impls!(A: 0, B: 1, C: 2, D: 3);

@@ -1,0 +1,1 @@
+//! aerobat-flat (under construction).

@@ -1,0 +1,1 @@
+//! aerobat-plant (under construction).

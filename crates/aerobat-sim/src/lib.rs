@@ -1,0 +1,1 @@
+//! aerobat-sim (under construction).

@@ -1,0 +1,386 @@
+//! The tilt–twist decomposition of an attitude error D = P·Δ (Konz & Rudolph §3.1): P is the
+//! minimal-angle rotation that carries ē_z onto D_z (eq. (8), a function of D_z alone) and
+//! Δ = Rz(δ) a rotation about the body z axis. Also the angular-velocity relations (10)–(12):
+//! ω_D = W(D_z, δ)·ϖ with ϖ = (ω_Pˣ, ω_Pʸ, δ̇) and the constraint (11) on ω_Pᶻ.
+//!
+//! Errata (see the paper's NOTES.md): the printed Δ matrix and eq. (9) have garbled indices; the
+//! twist is δ = atan2(D₁₀ − D₀₁, D₀₀ + D₁₁) (0-based row, column), because the upper-left 2×2
+//! block of D is the symmetric block S of P times Rz₂(δ) and tr S = 1 + D_zᶻ > 0.
+//! The factor 1/(1 + D_zᶻ) is evaluated as (1 − D_zᶻ)/((D_zˣ)² + (D_zʸ)²) when D_zᶻ < 0,
+//! which has no cancellation near the singular set D_zᶻ = −1.
+
+use core::f64::consts::PI;
+
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+
+use crate::{So3Error, hat};
+
+/// Smallest margin 1 + D_zᶻ accepted by [`TiltTwist::from_rotation`] and
+/// [`TiltTwist::from_parts`]: the tilt angle is then within ≈ 1.4e-6 rad of π and the entries
+/// of W are ≈ 1e6. Callers that need a larger safety distance use the `*_with_margin` constructors.
+pub const MIN_MARGIN: f64 = 1e-12;
+
+/// The rotation `Rz(angle)` about the z axis.
+///
+/// # Example
+/// ```
+/// use aerobat_so3::rot_z;
+/// use approx::assert_relative_eq;
+/// use nalgebra::Vector3;
+/// assert_relative_eq!(rot_z(std::f64::consts::FRAC_PI_2) * Vector3::x(), Vector3::y(), epsilon = 1e-15);
+/// ```
+#[must_use]
+#[inline]
+pub fn rot_z(angle: f64) -> Rotation3<f64> {
+    let (s, c) = angle.sin_cos();
+    Rotation3::from_matrix_unchecked(Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0))
+}
+
+/// `1 + z` for the z component of a unit vector (x, y, z), without cancellation when z < 0.
+#[inline]
+fn one_plus_z(x: f64, y: f64, z: f64) -> f64 {
+    if z >= 0.0 {
+        1.0 + z
+    } else {
+        (x * x + y * y) / (1.0 - z)
+    }
+}
+
+/// Wraps an angle from `atan2` (in [−π, π]) into (−π, π].
+#[inline]
+fn wrap_half_open(angle: f64) -> f64 {
+    if angle <= -PI { angle + 2.0 * PI } else { angle }
+}
+
+/// The decomposition D = P·Δ of an attitude error into a tilt P (eq. (8)) and a twist
+/// Δ = Rz(δ) about the body thrust axis.
+///
+/// It is parameterized by D_z (the body thrust axis in reference coordinates, the last column
+/// of D and of P) and δ ∈ (−π, π]. It is defined everywhere except D_z = −e_z.
+///
+/// # Example
+/// ```
+/// use aerobat_so3::{TiltTwist, exp};
+/// use approx::assert_relative_eq;
+/// use nalgebra::Vector3;
+/// let d = exp(&Vector3::new(0.3, -0.2, 1.0));
+/// let tt = TiltTwist::from_rotation(&d)?;
+/// assert_relative_eq!(tt.to_rotation(), d, epsilon = 1e-14);
+/// assert_relative_eq!(tt.tilt() * Vector3::z(), d * Vector3::z(), epsilon = 1e-14);
+/// # Ok::<(), aerobat_so3::So3Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TiltTwist {
+    d_z: Vector3<f64>,
+    delta: f64,
+    margin: f64,
+    inv_margin: f64,
+}
+
+impl TiltTwist {
+    /// Decomposes the attitude error `d = R_Rᵀ R`.
+    ///
+    /// Fails with [`So3Error::Singular`] when 1 + D_zᶻ ≤ [`MIN_MARGIN`] and with
+    /// [`So3Error::NonFinite`] on NaN or infinite entries.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_so3::{So3Error, TiltTwist, exp};
+    /// use nalgebra::Vector3;
+    /// let upside_down = exp(&Vector3::new(std::f64::consts::PI, 0.0, 0.0));
+    /// assert!(matches!(TiltTwist::from_rotation(&upside_down), Err(So3Error::Singular { .. })));
+    /// ```
+    pub fn from_rotation(d: &Rotation3<f64>) -> Result<Self, So3Error> {
+        Self::from_rotation_with_margin(d, MIN_MARGIN)
+    }
+
+    /// Like [`TiltTwist::from_rotation`], but fails when 1 + D_zᶻ ≤ `min_margin`.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_so3::{TiltTwist, exp};
+    /// use nalgebra::Vector3;
+    /// let tilted = exp(&Vector3::new(3.0, 0.0, 0.0)); // 172° tilt, 1 + D_zz ≈ 0.01
+    /// assert!(TiltTwist::from_rotation_with_margin(&tilted, 0.1).is_err());
+    /// assert!(TiltTwist::from_rotation_with_margin(&tilted, 1e-3).is_ok());
+    /// ```
+    pub fn from_rotation_with_margin(d: &Rotation3<f64>, min_margin: f64) -> Result<Self, So3Error> {
+        let m = d.matrix();
+        if !m.iter().all(|v| v.is_finite()) {
+            return Err(So3Error::NonFinite {
+                what: "TiltTwist::from_rotation",
+            });
+        }
+        let d_z = Vector3::new(m[(0, 2)], m[(1, 2)], m[(2, 2)]);
+        let margin = one_plus_z(d_z.x, d_z.y, d_z.z);
+        if !(margin > min_margin) {
+            return Err(So3Error::Singular { margin });
+        }
+        // Erratum 3: δ = atan2(D₁₀ − D₀₁, D₀₀ + D₁₁).
+        let delta = wrap_half_open(f64::atan2(m[(1, 0)] - m[(0, 1)], m[(0, 0)] + m[(1, 1)]));
+        Ok(Self {
+            d_z,
+            delta,
+            margin,
+            inv_margin: 1.0 / margin,
+        })
+    }
+
+    /// Builds the decomposition from the body thrust axis `d_z` (reference coordinates) and the
+    /// twist `delta` (any real; stored wrapped into (−π, π]).
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_so3::TiltTwist;
+    /// use approx::assert_relative_eq;
+    /// use nalgebra::{Unit, Vector3};
+    /// let tt = TiltTwist::from_parts(&Unit::new_normalize(Vector3::new(0.2, 0.1, 1.0)), 0.5)?;
+    /// assert_relative_eq!(tt.twist(), 0.5);
+    /// assert_relative_eq!(TiltTwist::from_rotation(&tt.to_rotation())?.twist(), 0.5, epsilon = 1e-14);
+    /// # Ok::<(), aerobat_so3::So3Error>(())
+    /// ```
+    pub fn from_parts(d_z: &Unit<Vector3<f64>>, delta: f64) -> Result<Self, So3Error> {
+        if !(d_z.iter().all(|v| v.is_finite()) && delta.is_finite()) {
+            return Err(So3Error::NonFinite {
+                what: "TiltTwist::from_parts",
+            });
+        }
+        let margin = one_plus_z(d_z.x, d_z.y, d_z.z);
+        if !(margin > MIN_MARGIN) {
+            return Err(So3Error::Singular { margin });
+        }
+        let wrapped = wrap_half_open(f64::atan2(delta.sin(), delta.cos()));
+        Ok(Self {
+            d_z: d_z.into_inner(),
+            delta: wrapped,
+            margin,
+            inv_margin: 1.0 / margin,
+        })
+    }
+
+    /// The body thrust axis in reference coordinates, D_z = P_z (the last column of D).
+    #[must_use]
+    #[inline]
+    pub fn thrust_axis(&self) -> Vector3<f64> {
+        self.d_z
+    }
+
+    /// The twist angle δ ∈ (−π, π] about the body thrust axis.
+    #[must_use]
+    #[inline]
+    pub fn twist(&self) -> f64 {
+        self.delta
+    }
+
+    /// The margin 1 + D_zᶻ ∈ (0, 2] to the singular set (computed without cancellation).
+    #[must_use]
+    #[inline]
+    pub fn margin(&self) -> f64 {
+        self.margin
+    }
+
+    /// 1/(1 + D_zᶻ), the factor that appears in P, W and (11).
+    #[must_use]
+    #[inline]
+    pub fn inv_margin(&self) -> f64 {
+        self.inv_margin
+    }
+
+    /// The tilt angle α = arccos D_zᶻ ∈ [0, π), computed as atan2(√(x² + y²), z), which is
+    /// accurate near 0 and near π where arccos is not.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_so3::{TiltTwist, exp};
+    /// use approx::assert_relative_eq;
+    /// use nalgebra::Vector3;
+    /// let tt = TiltTwist::from_rotation(&exp(&Vector3::new(1e-9, 0.0, 0.0)))?;
+    /// assert_relative_eq!(tt.tilt_angle(), 1e-9, max_relative = 1e-12);
+    /// # Ok::<(), aerobat_so3::So3Error>(())
+    /// ```
+    #[must_use]
+    #[inline]
+    pub fn tilt_angle(&self) -> f64 {
+        f64::atan2(self.d_z.x.hypot(self.d_z.y), self.d_z.z)
+    }
+
+    /// The tilt axis ā_P = (−D_zʸ, D_zˣ, 0)/‖·‖ in reference coordinates, or `None` when there
+    /// is no tilt (α = 0, any axis works and P = I).
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_so3::{TiltTwist, exp};
+    /// use approx::assert_relative_eq;
+    /// use nalgebra::Vector3;
+    /// let tt = TiltTwist::from_rotation(&exp(&Vector3::new(0.3, 0.0, 0.0)))?;
+    /// assert_relative_eq!(tt.tilt_axis().unwrap().into_inner(), Vector3::x(), epsilon = 1e-15);
+    /// # Ok::<(), aerobat_so3::So3Error>(())
+    /// ```
+    #[must_use]
+    pub fn tilt_axis(&self) -> Option<Unit<Vector3<f64>>> {
+        let axis = Vector3::new(-self.d_z.y, self.d_z.x, 0.0);
+        let n = axis.norm();
+        (n > 0.0).then(|| Unit::new_unchecked(axis / n))
+    }
+
+    /// The tilt P of eq. (8), built from D_z alone: the minimal-angle rotation with P·e_z = D_z.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_so3::{TiltTwist, exp};
+    /// use approx::assert_relative_eq;
+    /// use nalgebra::Vector3;
+    /// let tt = TiltTwist::from_rotation(&exp(&Vector3::new(0.5, 0.4, -2.0)))?;
+    /// let p = tt.tilt();
+    /// assert_relative_eq!(p.matrix()[(0, 1)], p.matrix()[(1, 0)]); // the 2x2 block is symmetric
+    /// # Ok::<(), aerobat_so3::So3Error>(())
+    /// ```
+    #[must_use]
+    pub fn tilt(&self) -> Rotation3<f64> {
+        let (x, y, z) = (self.d_z.x, self.d_z.y, self.d_z.z);
+        let k = self.inv_margin;
+        Rotation3::from_matrix_unchecked(Matrix3::new(
+            1.0 - x * x * k,
+            -x * y * k,
+            x,
+            -x * y * k,
+            1.0 - y * y * k,
+            y,
+            -x,
+            -y,
+            z,
+        ))
+    }
+
+    /// The twist Δ = Rz(δ).
+    #[must_use]
+    #[inline]
+    pub fn twist_rotation(&self) -> Rotation3<f64> {
+        rot_z(self.delta)
+    }
+
+    /// D = P·Δ.
+    #[must_use]
+    #[inline]
+    pub fn to_rotation(&self) -> Rotation3<f64> {
+        self.tilt() * self.twist_rotation()
+    }
+
+    /// W(D_z, δ) of eq. (12): ω_D = W·ϖ with ϖ = (ω_Pˣ, ω_Pʸ, δ̇); det W = 1.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_so3::{TiltTwist, exp};
+    /// use approx::assert_relative_eq;
+    /// use nalgebra::Vector3;
+    /// let tt = TiltTwist::from_rotation(&exp(&Vector3::new(0.5, 0.4, -2.0)))?;
+    /// assert_relative_eq!(tt.w_matrix().determinant(), 1.0, epsilon = 1e-14);
+    /// # Ok::<(), aerobat_so3::So3Error>(())
+    /// ```
+    #[must_use]
+    pub fn w_matrix(&self) -> Matrix3<f64> {
+        let (s, c) = self.delta.sin_cos();
+        let k = self.inv_margin;
+        Matrix3::new(c, s, 0.0, -s, c, 0.0, self.d_z.x * k, self.d_z.y * k, 1.0)
+    }
+
+    /// W⁻¹: ϖ = W⁻¹·ω_D.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_so3::{TiltTwist, exp};
+    /// use approx::assert_relative_eq;
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let tt = TiltTwist::from_rotation(&exp(&Vector3::new(0.5, 0.4, -2.0)))?;
+    /// assert_relative_eq!(tt.w_matrix() * tt.w_matrix_inverse(), Matrix3::identity(), epsilon = 1e-14);
+    /// # Ok::<(), aerobat_so3::So3Error>(())
+    /// ```
+    #[must_use]
+    pub fn w_matrix_inverse(&self) -> Matrix3<f64> {
+        let (s, c) = self.delta.sin_cos();
+        let k = self.inv_margin;
+        let (x, y) = (self.d_z.x, self.d_z.y);
+        Matrix3::new(
+            c,
+            -s,
+            0.0,
+            s,
+            c,
+            0.0,
+            -k * (x * c + y * s),
+            -k * (y * c - x * s),
+            1.0,
+        )
+    }
+
+    /// ω_D = W·ϖ (eq. (12)), the angular velocity of D in body coordinates from
+    /// ϖ = (ω_Pˣ, ω_Pʸ, δ̇).
+    #[must_use]
+    #[inline]
+    pub fn omega_from_rates(&self, varpi: &Vector3<f64>) -> Vector3<f64> {
+        self.w_matrix() * varpi
+    }
+
+    /// ϖ = (ω_Pˣ, ω_Pʸ, δ̇) = W⁻¹·ω_D, from ω_D = vee(DᵀḊ) = ω − Dᵀω̄_R (eq. (14)).
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_so3::{TiltTwist, exp};
+    /// use approx::assert_relative_eq;
+    /// use nalgebra::Vector3;
+    /// let tt = TiltTwist::from_rotation(&exp(&Vector3::new(0.5, 0.4, -2.0)))?;
+    /// let omega_d = Vector3::new(0.1, -0.3, 0.7);
+    /// assert_relative_eq!(tt.omega_from_rates(&tt.rates_from_omega(&omega_d)), omega_d, epsilon = 1e-14);
+    /// # Ok::<(), aerobat_so3::So3Error>(())
+    /// ```
+    #[must_use]
+    pub fn rates_from_omega(&self, omega_d: &Vector3<f64>) -> Vector3<f64> {
+        let (s, c) = self.delta.sin_cos();
+        let wx = c * omega_d.x - s * omega_d.y;
+        let wy = s * omega_d.x + c * omega_d.y;
+        Vector3::new(wx, wy, omega_d.z - self.tilt_omega_z(wx, wy))
+    }
+
+    /// ω_Pᶻ from the constraint (11): D_zˣ ω_Pˣ + D_zʸ ω_Pʸ − (1 + D_zᶻ) ω_Pᶻ = 0.
+    #[must_use]
+    #[inline]
+    pub fn tilt_omega_z(&self, omega_px: f64, omega_py: f64) -> f64 {
+        (self.d_z.x * omega_px + self.d_z.y * omega_py) * self.inv_margin
+    }
+
+    /// The full angular velocity of P, ω_P = vee(PᵀṖ), from its free components (ω_Pˣ, ω_Pʸ).
+    #[must_use]
+    #[inline]
+    pub fn tilt_omega(&self, omega_px: f64, omega_py: f64) -> Vector3<f64> {
+        Vector3::new(omega_px, omega_py, self.tilt_omega_z(omega_px, omega_py))
+    }
+
+    /// ω_P from the rate Ḋ_z of the thrust axis: Ṗ_z = ω_Pʸ P_x − ω_Pˣ P_y (erratum 9), so
+    /// ω_Pˣ = −⟨P_y, Ḋ_z⟩, ω_Pʸ = ⟨P_x, Ḋ_z⟩, and ω_Pᶻ from (11).
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_so3::{TiltTwist, hat, exp};
+    /// use approx::assert_relative_eq;
+    /// use nalgebra::Vector3;
+    /// let tt = TiltTwist::from_rotation(&exp(&Vector3::new(0.5, 0.4, -2.0)))?;
+    /// let omega_p = tt.tilt_omega(0.3, -0.8);
+    /// let d_z_dot = tt.tilt() * omega_p.cross(&Vector3::z());
+    /// assert_relative_eq!(tt.tilt_omega_from_axis_rate(&d_z_dot), omega_p, epsilon = 1e-14);
+    /// # Ok::<(), aerobat_so3::So3Error>(())
+    /// ```
+    #[must_use]
+    pub fn tilt_omega_from_axis_rate(&self, d_z_dot: &Vector3<f64>) -> Vector3<f64> {
+        let p = self.tilt();
+        let m = p.matrix();
+        let p_x = m.column(0);
+        let p_y = m.column(1);
+        self.tilt_omega(-p_y.dot(d_z_dot), p_x.dot(d_z_dot))
+    }
+
+    /// Ṗ = P·hat(ω_P) given the rate Ḋ_z of the thrust axis.
+    #[must_use]
+    pub fn tilt_derivative(&self, d_z_dot: &Vector3<f64>) -> Matrix3<f64> {
+        self.tilt().matrix() * hat(&self.tilt_omega_from_axis_rate(d_z_dot))
+    }
+}

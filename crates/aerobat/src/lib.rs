@@ -1,0 +1,1 @@
+//! The aerobat facade (under construction).

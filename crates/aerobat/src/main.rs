@@ -1,0 +1,2 @@
+//! The aerobat CLI (under construction).
+fn main() {}
