@@ -105,7 +105,12 @@ pub trait Controller {
     /// Advances the controller state over a hold interval `h` with the command of `output` held
     /// (sampled-data mode). The default is one explicit Euler step `z ⊕ h·dz`; controllers whose
     /// state is a chain of integrators override it with the exact update.
-    fn advance_held(&self, z: &Self::State, output: &ControlOutput<Self::State>, h: f64) -> Self::State {
+    fn advance_held(
+        &self,
+        z: &Self::State,
+        output: &ControlOutput<Self::State>,
+        h: f64,
+    ) -> Self::State {
         z.retract(&output.state_derivative, h)
     }
 }

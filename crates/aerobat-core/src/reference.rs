@@ -42,7 +42,12 @@ impl ReferenceSample {
     /// A hover reference at `position_world` with heading `yaw` (rad) about world z; gravity
     /// must point along −z.
     #[must_use]
-    pub fn hover(t: f64, position_world: Vector3<f64>, yaw: f64, gravity_world: Vector3<f64>) -> Self {
+    pub fn hover(
+        t: f64,
+        position_world: Vector3<f64>,
+        yaw: f64,
+        gravity_world: Vector3<f64>,
+    ) -> Self {
         let mut position_derivatives = [Vector3::zeros(); 7];
         position_derivatives[0] = position_world;
         Self {
@@ -123,7 +128,11 @@ impl ReferenceSample {
                 .chain(self.omega_derivatives.iter())
                 .chain(core::iter::once(&self.gravity_world))
                 .all(|v| v.iter().all(|c| c.is_finite()))
-            && self.world_from_reference.matrix().iter().all(|c| c.is_finite())
+            && self
+                .world_from_reference
+                .matrix()
+                .iter()
+                .all(|c| c.is_finite())
             && self.specific_thrust.iter().all(|c| c.is_finite())
     }
 }

@@ -89,7 +89,8 @@ impl Tangent for RigidBodyTangent {
     #[inline]
     fn add_scaled(&mut self, a: f64, other: &Self) {
         self.velocity_world.axpy(a, &other.velocity_world, 1.0);
-        self.acceleration_world.axpy(a, &other.acceleration_world, 1.0);
+        self.acceleration_world
+            .axpy(a, &other.acceleration_world, 1.0);
         self.omega_body.axpy(a, &other.omega_body, 1.0);
         self.angular_acceleration_body
             .axpy(a, &other.angular_acceleration_body, 1.0);
@@ -215,7 +216,9 @@ pub enum ParamError {
         min_eigenvalue: f64,
     },
     /// The principal moments violate the triangle inequality (no physical body has them).
-    #[error("principal moments {moments:?} violate the triangle inequality (each must be at most the sum of the other two)")]
+    #[error(
+        "principal moments {moments:?} violate the triangle inequality (each must be at most the sum of the other two)"
+    )]
     InertiaTriangleInequality {
         /// Principal moments, ascending.
         moments: [f64; 3],
@@ -276,11 +279,12 @@ impl RigidBodyParams {
         if moments[2] > (moments[0] + moments[1]) * (1.0 + 1e-12) {
             return Err(ParamError::InertiaTriangleInequality { moments });
         }
-        let inertia_inverse = inertia
-            .try_inverse()
-            .ok_or(ParamError::InertiaNotPositiveDefinite {
-                min_eigenvalue: moments[0],
-            })?;
+        let inertia_inverse =
+            inertia
+                .try_inverse()
+                .ok_or(ParamError::InertiaNotPositiveDefinite {
+                    min_eigenvalue: moments[0],
+                })?;
         Ok(Self {
             mass,
             inertia,

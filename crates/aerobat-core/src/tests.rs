@@ -8,8 +8,14 @@ use crate::*;
 
 #[test]
 fn vector_and_tuple_states_retract_linearly() {
-    let x = (Vector3::new(1.0, 2.0, 3.0), nalgebra::Vector2::new(-1.0, 0.5));
-    let dx = (Vector3::new(0.5, 0.0, -1.0), nalgebra::Vector2::new(2.0, 2.0));
+    let x = (
+        Vector3::new(1.0, 2.0, 3.0),
+        nalgebra::Vector2::new(-1.0, 0.5),
+    );
+    let dx = (
+        Vector3::new(0.5, 0.0, -1.0),
+        nalgebra::Vector2::new(2.0, 2.0),
+    );
     let y = x.retract(&dx, 0.1);
     assert_relative_eq!(y.0, Vector3::new(1.05, 2.0, 2.9), epsilon = 1e-15);
     assert_relative_eq!(y.1, nalgebra::Vector2::new(-0.8, 0.7), epsilon = 1e-15);
@@ -32,7 +38,11 @@ fn rigid_body_retract_rotates_on_the_right_and_stays_orthonormal() {
         angular_acceleration_body: Vector3::zeros(),
     };
     let y = x.retract(&dx, core::f64::consts::FRAC_PI_2);
-    assert_relative_eq!(y.world_from_body * Vector3::x(), Vector3::y(), epsilon = 1e-15);
+    assert_relative_eq!(
+        y.world_from_body * Vector3::x(),
+        Vector3::y(),
+        epsilon = 1e-15
+    );
     let mut z = y;
     for _ in 0..1000 {
         z = z.retract(&dx, 0.37);
@@ -102,7 +112,11 @@ fn params_reject_each_kind_of_bad_input() {
     let rotated = q.matrix() * good * q.matrix().transpose();
     let rotated = (rotated + rotated.transpose()) * 0.5;
     let p = RigidBodyParams::new(1.0, rotated).expect("rotated inertia is valid");
-    assert_relative_eq!(p.inertia() * p.inertia_inverse(), Matrix3::identity(), epsilon = 1e-12);
+    assert_relative_eq!(
+        p.inertia() * p.inertia_inverse(),
+        Matrix3::identity(),
+        epsilon = 1e-12
+    );
 }
 
 #[test]

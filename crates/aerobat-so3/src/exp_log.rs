@@ -158,7 +158,10 @@ pub fn right_jacobian_inverse(phi: &Vector3<f64>) -> Matrix3<f64> {
 fn jacobian_coefficients(theta: f64) -> (f64, f64) {
     if theta < 1e-3 {
         let t2 = theta * theta;
-        (0.5 - t2 / 24.0 + t2 * t2 / 720.0, 1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0)
+        (
+            0.5 - t2 / 24.0 + t2 * t2 / 720.0,
+            1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0,
+        )
     } else {
         let (_, b) = rodrigues_coefficients(theta);
         (b, (theta - f64::sin(theta)) / (theta * theta * theta))

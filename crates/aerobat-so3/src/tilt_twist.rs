@@ -5,7 +5,9 @@
 //!
 //! Errata (see the paper's NOTES.md): the printed Δ matrix and eq. (9) have garbled indices; the
 //! twist is δ = atan2(D₁₀ − D₀₁, D₀₀ + D₁₁) (0-based row, column), because the upper-left 2×2
-//! block of D is the symmetric block S of P times Rz₂(δ) and tr S = 1 + D_zᶻ > 0.
+//! block of D is the symmetric block S of P times Rz₂(δ) and tr S = 1 + D_zᶻ > 0. That form loses
+//! ε/(1 + D_zᶻ) near the singular set, so δ is computed as atan2(Δ₁₀, Δ₀₀) with Δ = PᵀD, which is
+//! accurate to rounding at every margin (the tests check both forms against each other).
 //! The factor 1/(1 + D_zᶻ) is evaluated as (1 − D_zᶻ)/((D_zˣ)² + (D_zʸ)²) when D_zᶻ < 0,
 //! which has no cancellation near the singular set D_zᶻ = −1.
 
@@ -16,9 +18,10 @@ use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 use crate::{So3Error, hat};
 
 /// Smallest margin 1 + D_zᶻ accepted by [`TiltTwist::from_rotation`] and
-/// [`TiltTwist::from_parts`]: the tilt angle is then within ≈ 1.4e-6 rad of π and the entries
-/// of W are ≈ 1e6. Callers that need a larger safety distance use the `*_with_margin` constructors.
-pub const MIN_MARGIN: f64 = 1e-12;
+/// [`TiltTwist::from_parts`]: the tilt angle is then within ≈ 1.4e-15 rad of π, P and δ are still
+/// accurate to rounding, and the entries of W (≈ 1/√margin) stay far from overflow. Control laws
+/// that need a safety distance use [`TiltTwist::from_rotation_with_margin`] with their own threshold.
+pub const MIN_MARGIN: f64 = 1e-30;
 
 /// The rotation `Rz(angle)` about the z axis.
 ///
@@ -49,7 +52,11 @@ fn one_plus_z(x: f64, y: f64, z: f64) -> f64 {
 /// Wraps an angle from `atan2` (in [−π, π]) into (−π, π].
 #[inline]
 fn wrap_half_open(angle: f64) -> f64 {
-    if angle <= -PI { angle + 2.0 * PI } else { angle }
+    if angle <= -PI {
+        angle + 2.0 * PI
+    } else {
+        angle
+    }
 }
 
 /// The decomposition D = P·Δ of an attitude error into a tilt P (eq. (8)) and a twist
@@ -104,7 +111,10 @@ impl TiltTwist {
     /// assert!(TiltTwist::from_rotation_with_margin(&tilted, 0.1).is_err());
     /// assert!(TiltTwist::from_rotation_with_margin(&tilted, 1e-3).is_ok());
     /// ```
-    pub fn from_rotation_with_margin(d: &Rotation3<f64>, min_margin: f64) -> Result<Self, So3Error> {
+    pub fn from_rotation_with_margin(
+        d: &Rotation3<f64>,
+        min_margin: f64,
+    ) -> Result<Self, So3Error> {
         let m = d.matrix();
         if !m.iter().all(|v| v.is_finite()) {
             return Err(So3Error::NonFinite {
@@ -116,14 +126,20 @@ impl TiltTwist {
         if !(margin > min_margin) {
             return Err(So3Error::Singular { margin });
         }
-        // Erratum 3: δ = atan2(D₁₀ − D₀₁, D₀₀ + D₁₁).
-        let delta = wrap_half_open(f64::atan2(m[(1, 0)] - m[(0, 1)], m[(0, 0)] + m[(1, 1)]));
-        Ok(Self {
+        let mut tt = Self {
             d_z,
-            delta,
+            delta: 0.0,
             margin,
             inv_margin: 1.0 / margin,
-        })
+        };
+        // δ = atan2(Δ₁₀, Δ₀₀) with Δ = PᵀD (columns 0 and 1 of P against column 0 of D).
+        let p = tt.tilt();
+        let p = p.matrix();
+        let d_x = m.column(0);
+        let delta_10 = p.column(1).dot(&d_x);
+        let delta_00 = p.column(0).dot(&d_x);
+        tt.delta = wrap_half_open(f64::atan2(delta_10, delta_00));
+        Ok(tt)
     }
 
     /// Builds the decomposition from the body thrust axis `d_z` (reference coordinates) and the
