@@ -1,2 +1,157 @@
-//! xtask
-fn main() {}
+//! aerobat's developer tasks, std only: `cargo xtask verify [--quick]` runs a linear list of
+//! named checks (format, lints, tests, docs, layering) and stops at the first failure with a hint
+//! on how to fix it; `cargo xtask layers` runs only the mechanical check of the crate layering of
+//! DESIGN.md §2 / ARCHITECTURE.md.
+
+mod layers;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+use std::time::Instant;
+
+/// One named step of `verify`.
+struct Step {
+    name: &'static str,
+    /// Skipped by `--quick`.
+    slow: bool,
+    run: fn(&Path) -> Result<(), String>,
+    hint: &'static str,
+}
+
+const STEPS: &[Step] = &[
+    Step {
+        name: "fmt",
+        slow: false,
+        run: |root| cargo(root, &["fmt", "--all", "--", "--check"], &[]),
+        hint: "run `cargo fmt --all` and commit the result",
+    },
+    Step {
+        name: "clippy",
+        slow: false,
+        run: |root| {
+            cargo(
+                root,
+                &["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"],
+                &[],
+            )
+        },
+        hint: "fix the lints above (or, if a lint is wrong for numerical code, allow it in [workspace.lints] with a reason)",
+    },
+    Step {
+        name: "test",
+        slow: false,
+        run: |root| cargo(root, &["test", "--workspace"], &[]),
+        hint: "a unit, integration or doc test failed; rerun it alone with `cargo test -p <crate> <name>`",
+    },
+    Step {
+        name: "doc",
+        slow: true,
+        run: |root| {
+            cargo(
+                root,
+                &["doc", "--workspace", "--no-deps"],
+                &[("RUSTDOCFLAGS", "-D warnings")],
+            )
+        },
+        hint: "fix the rustdoc warnings above (broken intra-doc links, missing docs)",
+    },
+    Step {
+        name: "layers",
+        slow: true,
+        run: |root| {
+            let violations = layers::check(root)?;
+            if violations.is_empty() {
+                Ok(())
+            } else {
+                for v in &violations {
+                    eprintln!("  {v}");
+                }
+                Err(format!("{} layering violation(s)", violations.len()))
+            }
+        },
+        hint: "a crate depends on something DESIGN.md §2 forbids; remove the dependency or move the code to the right layer",
+    },
+];
+
+fn cargo(root: &Path, args: &[&str], envs: &[(&str, &str)]) -> Result<(), String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
+    let mut cmd = Command::new(cargo);
+    cmd.args(args).current_dir(root);
+    for (k, v) in envs {
+        cmd.env(k, v);
+    }
+    let status = cmd
+        .status()
+        .map_err(|e| format!("cannot run cargo {}: {e}", args.join(" ")))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("`cargo {}` failed ({status})", args.join(" ")))
+    }
+}
+
+fn workspace_root() -> PathBuf {
+    // xtask lives in <root>/xtask.
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask is one level below the workspace root")
+        .to_path_buf()
+}
+
+fn verify(root: &Path, quick: bool) -> ExitCode {
+    let started = Instant::now();
+    for step in STEPS {
+        if quick && step.slow {
+            println!("xtask verify: skip {} (--quick)", step.name);
+            continue;
+        }
+        println!("xtask verify: {} ...", step.name);
+        let t = Instant::now();
+        if let Err(e) = (step.run)(root) {
+            eprintln!("xtask verify: step `{}` failed: {e}", step.name);
+            eprintln!("  how to fix: {}", step.hint);
+            return ExitCode::FAILURE;
+        }
+        println!(
+            "xtask verify: {} ok ({:.1} s)",
+            step.name,
+            t.elapsed().as_secs_f64()
+        );
+    }
+    println!(
+        "xtask verify: all steps passed ({:.1} s)",
+        started.elapsed().as_secs_f64()
+    );
+    ExitCode::SUCCESS
+}
+
+const USAGE: &str = "usage: cargo xtask <verify [--quick] | layers>";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let root = workspace_root();
+    match args.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
+        ["verify"] => verify(&root, false),
+        ["verify", "--quick"] => verify(&root, true),
+        ["layers"] => match layers::check(&root) {
+            Ok(v) if v.is_empty() => {
+                println!("layers ok");
+                ExitCode::SUCCESS
+            }
+            Ok(v) => {
+                for x in v {
+                    eprintln!("{x}");
+                }
+                ExitCode::FAILURE
+            }
+            Err(e) => {
+                eprintln!("{e}");
+                ExitCode::FAILURE
+            }
+        },
+        _ => {
+            eprintln!("{USAGE}");
+            ExitCode::FAILURE
+        }
+    }
+}
