@@ -189,7 +189,9 @@ mod tests {
 
     #[test]
     fn the_real_tree_has_no_violations() {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("root");
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .parent()
+            .expect("root");
         let violations = check(root).expect("manifests readable");
         assert!(violations.is_empty(), "{violations:?}");
     }

@@ -31,7 +31,14 @@ const STEPS: &[Step] = &[
         run: |root| {
             cargo(
                 root,
-                &["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"],
+                &[
+                    "clippy",
+                    "--workspace",
+                    "--all-targets",
+                    "--",
+                    "-D",
+                    "warnings",
+                ],
                 &[],
             )
         },
@@ -130,7 +137,12 @@ const USAGE: &str = "usage: cargo xtask <verify [--quick] | layers>";
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let root = workspace_root();
-    match args.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
+    match args
+        .iter()
+        .map(String::as_str)
+        .collect::<Vec<_>>()
+        .as_slice()
+    {
         ["verify"] => verify(&root, false),
         ["verify", "--quick"] => verify(&root, true),
         ["layers"] => match layers::check(&root) {
