@@ -120,11 +120,9 @@ fn package_name(manifest: &str) -> Option<String> {
             in_package = line == "[package]";
             continue;
         }
-        if in_package {
-            if let Some(rest) = line.strip_prefix("name") {
-                let value = rest.trim_start().strip_prefix('=')?.trim();
-                return Some(value.trim_matches('"').to_owned());
-            }
+        if let (true, Some(rest)) = (in_package, line.strip_prefix("name")) {
+            let value = rest.trim_start().strip_prefix('=')?.trim();
+            return Some(value.trim_matches('"').to_owned());
         }
     }
     None
@@ -150,12 +148,12 @@ fn check_manifest(manifest: &str) -> Result<Vec<Violation>, String> {
             }
         } else if FLAT_ONLY.contains(&dep.as_str()) && name != "aerobat-flat" {
             violations.push(violation("faer is confined to aerobat-flat"));
-        } else if let Some(allowed) = rule.external_only {
-            if !allowed.contains(&dep.as_str()) {
-                violations.push(violation(
-                    "this crate must stay free of std-only and heavy dependencies",
-                ));
-            }
+        } else if let Some(allowed) = rule.external_only
+            && !allowed.contains(&dep.as_str())
+        {
+            violations.push(violation(
+                "this crate must stay free of std-only and heavy dependencies",
+            ));
         }
     }
     Ok(violations)
