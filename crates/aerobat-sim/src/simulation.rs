@@ -1,0 +1,498 @@
+//! The closed loop: a [`Simulation`] owns a plant, a controller, a reference, the initial state
+//! and a validated [`SimConfig`], and runs them in one of two modes.
+//!
+//! **Continuous-time feedback** (`control_period = None`): the plant state x and the controller
+//! state z advance together as the one state (x, z); at every RK stage the simulator samples the
+//! reference, evaluates the controller on `plant.rigid_body(x)` and takes ẋ from
+//! `plant.derivative` with the commanded wrench and ż from the controller. The row at t_k uses
+//! the evaluation of the first stage of the step from t_k (no extra controller call), the final
+//! row one extra evaluation.
+//!
+//! **Sampled-data feedback** (zero-order hold, update first, then integrate — Drake's
+//! semantics): at each control instant t_j = t0 + j·T the controller is evaluated once on the
+//! (optionally noisy) measurement, the command enters a delay line of `command_delay_periods`
+//! periods (pre-filled with the command of the initial, noise-free evaluation) and the command
+//! leaving it is held until t_{j+1}, while the plant is integrated in steps of dt. The
+//! controller state advances by `controller.advance_held(z, output, T)` (exact for chains of
+//! integrators that override it). Between control instants rows carry the held wrench and the
+//! diagnostics of the last evaluation.
+//!
+//! Start: r₀ = reference(t0), z₀ = the given controller state or
+//! `controller.initial_state(t0, x₀, r₀)`, the plant state `plant.initial_state(x₀, w₀)` with w₀
+//! the wrench of a first controller evaluation.
+
+use aerobat_core::{
+    ControlOutput, Controller, Diagnostics, Plant, Reference, ReferenceSample, RigidBodyState,
+    State, Tangent, Wrench,
+};
+use rand::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+use crate::config::SimConfig;
+use crate::error::SimError;
+use crate::metrics::{Metrics, MetricsAccumulator};
+use crate::trace::{Decimate, TraceRow, TraceSink};
+
+/// The outcome of a run: whether it completed, how far it got, and its metrics. The trace is in
+/// the sink the run was given, up to the instant it stopped.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunReport {
+    /// `Ok` when the run reached `t0 + duration`, else why it stopped.
+    pub result: Result<(), SimError>,
+    /// Time of the last recorded row (t0 when none was recorded), s.
+    pub t_end: f64,
+    /// Integration steps completed.
+    pub steps: usize,
+    /// Metrics over the recorded rows (every step, regardless of decimation); `None` when the run
+    /// failed before its first row.
+    pub metrics: Option<Metrics>,
+    /// The true rigid-body state at `t_end`.
+    pub final_rigid_body: RigidBodyState,
+}
+
+impl RunReport {
+    /// `true` when the run reached its end.
+    #[must_use]
+    pub fn is_completed(&self) -> bool {
+        self.result.is_ok()
+    }
+
+    /// The error that stopped the run, if any.
+    #[must_use]
+    pub fn error(&self) -> Option<&SimError> {
+        self.result.as_ref().err()
+    }
+}
+
+/// A closed-loop simulation of `plant` under `controller` tracking `reference`.
+///
+/// # Example
+/// A point mass with thrust along world z under vertical PD feedback; the error obeys
+/// d̈ + 5ḋ + 6d = 0, so d(t) = 3d₀e^{−2t} − 2d₀e^{−3t}.
+/// ```
+/// use aerobat_core::*;
+/// use aerobat_sim::{SimConfig, Simulation};
+/// use approx::assert_relative_eq;
+/// use nalgebra::Vector3;
+///
+/// struct Body { mass: f64 }
+/// impl Plant for Body {
+///     type State = RigidBodyState;
+///     fn initial_state(&self, x: &RigidBodyState, _: &Wrench) -> RigidBodyState { *x }
+///     fn derivative(&self, _t: f64, x: &RigidBodyState, w: &Wrench) -> RigidBodyTangent {
+///         RigidBodyTangent {
+///             velocity_world: x.velocity_world,
+///             acceleration_world: standard_gravity() + x.thrust_axis_world() * (w.thrust / self.mass),
+///             omega_body: x.omega_body,
+///             angular_acceleration_body: Vector3::zeros(),
+///         }
+///     }
+///     fn rigid_body(&self, x: &RigidBodyState) -> RigidBodyState { *x }
+///     fn actuation(&self, _t: f64, _x: &RigidBodyState, w: &Wrench) -> Actuation {
+///         Actuation { wrench: *w, rotor_forces: [w.thrust / 4.0; 4], saturation: 0.0 }
+///     }
+/// }
+/// struct Pd { mass: f64 }
+/// impl Controller for Pd {
+///     type State = ();
+///     fn initial_state(&self, _: f64, _: &RigidBodyState, _: &ReferenceSample) {}
+///     fn evaluate(&self, _t: f64, x: &RigidBodyState, _: &(), r: &ReferenceSample)
+///         -> Result<ControlOutput<()>, ControlError> {
+///         let d = x.position_world.z - r.position().z;
+///         let thrust = self.mass * (STANDARD_GRAVITY - 6.0 * d - 5.0 * x.velocity_world.z);
+///         Ok(ControlOutput { wrench: Wrench::thrust_only(thrust), state_derivative: (), diagnostics: Diagnostics::default() })
+///     }
+/// }
+///
+/// let reference = ReferenceSample::hover(0.0, Vector3::new(0.0, 0.0, 1.0), 0.0, standard_gravity());
+/// let x0 = RigidBodyState::at_rest(Vector3::new(0.0, 0.0, 1.5));
+/// let sim = Simulation::new(Body { mass: 0.8 }, Pd { mass: 0.8 }, reference, x0, SimConfig::new(0.01, 1.0))?;
+/// let mut trace = Vec::new();
+/// let report = sim.run(&mut trace);
+/// assert!(report.is_completed());
+/// assert_eq!(trace.len(), 101);
+/// let exact = 1.5 * (-2.0_f64).exp() - 1.0 * (-3.0_f64).exp();
+/// assert_relative_eq!(trace[100].position_error_world.z, exact, epsilon = 1e-8);
+/// # Ok::<(), aerobat_sim::SimError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct Simulation<P: Plant, C: Controller, R: Reference> {
+    plant: P,
+    controller: C,
+    reference: R,
+    initial_rigid_body: RigidBodyState,
+    initial_controller_state: Option<C::State>,
+    config: SimConfig,
+}
+
+/// What one closed-loop evaluation produced.
+struct Evaluation<T> {
+    tangent: T,
+    wrench: Wrench,
+    diagnostics: Diagnostics,
+    reference: ReferenceSample,
+}
+
+/// The closed-loop state (x, z) and its tangent.
+type LoopState<P, C> = (<P as Plant>::State, <C as Controller>::State);
+type LoopTangent<P, C> = <LoopState<P, C> as State>::Tangent;
+
+/// The initial plant state, controller state and first controller output.
+struct Start<P: Plant, C: Controller> {
+    x: P::State,
+    z: C::State,
+    output: ControlOutput<C::State>,
+}
+
+/// A run in progress: where rows go and what has been recorded.
+struct Recorder<S> {
+    sink: S,
+    metrics: MetricsAccumulator,
+    last: Option<TraceRow>,
+    steps: usize,
+}
+
+impl<S: TraceSink> Recorder<S> {
+    /// Builds, checks and records the row at `t`.
+    fn record<P: Plant>(
+        &mut self,
+        plant: &P,
+        t: f64,
+        x: &P::State,
+        r: &ReferenceSample,
+        wrench: &Wrench,
+        diagnostics: &Diagnostics,
+    ) -> Result<(), SimError> {
+        let rb = plant.rigid_body(x);
+        let actuation = plant.actuation(t, x, wrench);
+        let row = TraceRow::new(t, &rb, r, wrench, &actuation, diagnostics);
+        if !row.is_finite() {
+            return Err(SimError::NonFinite {
+                t,
+                stage_t: t,
+                what: "trace row (actuation or diagnostics)",
+            });
+        }
+        self.sink.record(&row)?;
+        self.metrics.record(&row);
+        self.last = Some(row);
+        Ok(())
+    }
+}
+
+impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
+    /// Validates `config` and the initial state; the run starts from `initial_rigid_body`.
+    pub fn new(
+        plant: P,
+        controller: C,
+        reference: R,
+        initial_rigid_body: RigidBodyState,
+        config: SimConfig,
+    ) -> Result<Self, SimError> {
+        config.validate()?;
+        if !State::is_finite(&initial_rigid_body) {
+            return Err(SimError::NonFinite {
+                t: config.t0,
+                stage_t: config.t0,
+                what: "initial rigid-body state",
+            });
+        }
+        Ok(Self {
+            plant,
+            controller,
+            reference,
+            initial_rigid_body,
+            initial_controller_state: None,
+            config,
+        })
+    }
+
+    /// Starts the controller from `z0` instead of `controller.initial_state(…)`.
+    #[must_use]
+    pub fn with_controller_state(mut self, z0: C::State) -> Self {
+        self.initial_controller_state = Some(z0);
+        self
+    }
+
+    /// The configuration.
+    #[must_use]
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// The plant.
+    #[must_use]
+    pub fn plant(&self) -> &P {
+        &self.plant
+    }
+
+    /// The controller.
+    #[must_use]
+    pub fn controller(&self) -> &C {
+        &self.controller
+    }
+
+    /// The reference.
+    #[must_use]
+    pub fn reference(&self) -> &R {
+        &self.reference
+    }
+
+    /// Runs from t0 to t0 + duration, streaming rows (decimated per the config) to `sink`.
+    ///
+    /// Never panics: a failure stops the run, the report carries the error and the sink keeps
+    /// every row up to the failure. [`TraceSink::finish`] is called in every case.
+    pub fn run<S: TraceSink + ?Sized>(&self, sink: &mut S) -> RunReport {
+        let mut recorder = Recorder {
+            sink: Decimate::new(sink, self.config.decimation),
+            metrics: MetricsAccumulator::new(self.config.settling_threshold),
+            last: None,
+            steps: 0,
+        };
+        let mut result = if self.config.control_period.is_some() {
+            self.run_sampled(&mut recorder)
+        } else {
+            self.run_continuous(&mut recorder)
+        };
+        let finished = recorder.sink.finish();
+        if result.is_ok() {
+            result = finished;
+        }
+        RunReport {
+            result,
+            t_end: recorder.last.map_or(self.config.t0, |row| row.t),
+            steps: recorder.steps,
+            metrics: recorder.metrics.finish(),
+            final_rigid_body: recorder
+                .last
+                .map_or(self.initial_rigid_body, |row| row.rigid_body),
+        }
+    }
+
+    /// Runs and collects every (decimated) row.
+    ///
+    /// # Example
+    /// See [`Simulation`]; `sim.run_collect()` returns `(trace, report)`.
+    pub fn run_collect(&self) -> (Vec<TraceRow>, RunReport) {
+        let mut rows = Vec::new();
+        let report = self.run(&mut rows);
+        (rows, report)
+    }
+
+    fn sample(&self, t: f64, stage_t: f64) -> Result<ReferenceSample, SimError> {
+        let r = self
+            .reference
+            .sample(stage_t)
+            .map_err(|source| SimError::Reference { t, stage_t, source })?;
+        if r.is_finite() {
+            Ok(r)
+        } else {
+            Err(SimError::Reference {
+                t,
+                stage_t,
+                source: aerobat_core::ReferenceError::NonFinite { t: stage_t },
+            })
+        }
+    }
+
+    fn control(
+        &self,
+        t: f64,
+        stage_t: f64,
+        measured: &RigidBodyState,
+        z: &C::State,
+        r: &ReferenceSample,
+    ) -> Result<ControlOutput<C::State>, SimError> {
+        let out = self
+            .controller
+            .evaluate(stage_t, measured, z, r)
+            .map_err(|source| SimError::Control { t, stage_t, source })?;
+        if !out.wrench.is_finite() {
+            return Err(SimError::NonFinite {
+                t,
+                stage_t,
+                what: "controller wrench",
+            });
+        }
+        if !out.state_derivative.is_finite() {
+            return Err(SimError::NonFinite {
+                t,
+                stage_t,
+                what: "controller state derivative",
+            });
+        }
+        Ok(out)
+    }
+
+    fn plant_derivative(
+        &self,
+        t: f64,
+        stage_t: f64,
+        x: &P::State,
+        wrench: &Wrench,
+    ) -> Result<<P::State as State>::Tangent, SimError> {
+        let dx = self.plant.derivative(stage_t, x, wrench);
+        if dx.is_finite() {
+            Ok(dx)
+        } else {
+            Err(SimError::NonFinite {
+                t,
+                stage_t,
+                what: "plant derivative",
+            })
+        }
+    }
+
+    /// The closed-loop vector field at `(stage_t, (x, z))`, in a step from `t`.
+    fn closed_loop(
+        &self,
+        t: f64,
+        stage_t: f64,
+        state: &LoopState<P, C>,
+    ) -> Result<Evaluation<LoopTangent<P, C>>, SimError> {
+        let (x, z) = state;
+        let r = self.sample(t, stage_t)?;
+        let rb = self.plant.rigid_body(x);
+        let out = self.control(t, stage_t, &rb, z, &r)?;
+        let dx = self.plant_derivative(t, stage_t, x, &out.wrench)?;
+        Ok(Evaluation {
+            tangent: (dx, out.state_derivative),
+            wrench: out.wrench,
+            diagnostics: out.diagnostics,
+            reference: r,
+        })
+    }
+
+    /// The initial plant and controller states and the first output.
+    fn start(&self) -> Result<Start<P, C>, SimError> {
+        let t0 = self.config.t0;
+        let r0 = self.sample(t0, t0)?;
+        let rb0 = &self.initial_rigid_body;
+        let z0 = match &self.initial_controller_state {
+            Some(z0) => z0.clone(),
+            None => self.controller.initial_state(t0, rb0, &r0),
+        };
+        if !z0.is_finite() {
+            return Err(SimError::NonFinite {
+                t: t0,
+                stage_t: t0,
+                what: "initial controller state",
+            });
+        }
+        let out0 = self.control(t0, t0, rb0, &z0, &r0)?;
+        let x0 = self.plant.initial_state(rb0, &out0.wrench);
+        if !x0.is_finite() {
+            return Err(SimError::NonFinite {
+                t: t0,
+                stage_t: t0,
+                what: "initial plant state",
+            });
+        }
+        Ok(Start {
+            x: x0,
+            z: z0,
+            output: out0,
+        })
+    }
+
+    fn run_continuous<S: TraceSink>(&self, rec: &mut Recorder<S>) -> Result<(), SimError> {
+        let n = self.config.step_count();
+        let integrator = self.config.integrator;
+        let start = self.start()?;
+        let mut state = (start.x, start.z);
+        for k in 0..=n {
+            let t = self.config.time(k, n);
+            let first = self.closed_loop(t, t, &state)?;
+            rec.record(
+                &self.plant,
+                t,
+                &state.0,
+                &first.reference,
+                &first.wrench,
+                &first.diagnostics,
+            )?;
+            if k == n {
+                break;
+            }
+            let h = self.config.time(k + 1, n) - t;
+            let next =
+                integrator.step_with_first_stage(&state, t, h, first.tangent, |stage_t, s| {
+                    self.closed_loop(t, stage_t, s).map(|e| e.tangent)
+                })?;
+            if !next.is_finite() {
+                return Err(SimError::NonFinite {
+                    t,
+                    stage_t: t + h,
+                    what: "state",
+                });
+            }
+            state = next;
+            rec.steps += 1;
+        }
+        Ok(())
+    }
+
+    fn run_sampled<S: TraceSink>(&self, rec: &mut Recorder<S>) -> Result<(), SimError> {
+        let n = self.config.step_count();
+        let per_period = self.config.period_steps();
+        let period = self.config.control_period.unwrap_or(self.config.dt);
+        let integrator = self.config.integrator;
+        let Start {
+            mut x,
+            mut z,
+            output: out0,
+        } = self.start()?;
+        // The delay line, allocated once per run: slot j mod (k+1) holds the command of instant j.
+        let mut delay_line = vec![out0.wrench; self.config.command_delay_periods + 1];
+        let mut rng =
+            Xoshiro256PlusPlus::seed_from_u64(self.config.noise.map_or(0, |noise| noise.seed));
+        let mut held = out0.wrench;
+        let mut diagnostics = out0.diagnostics;
+        for k in 0..=n {
+            let t = self.config.time(k, n);
+            let r = self.sample(t, t)?;
+            if k.is_multiple_of(per_period) {
+                let truth = self.plant.rigid_body(&x);
+                let measured = match &self.config.noise {
+                    Some(noise) => crate::random::measure(&truth, noise, &mut rng),
+                    None => truth,
+                };
+                let out = self.control(t, t, &measured, &z, &r)?;
+                let j = k / per_period;
+                let len = delay_line.len();
+                delay_line[j % len] = out.wrench;
+                held = delay_line[(j + 1) % len];
+                diagnostics = out.diagnostics;
+                if k < n {
+                    let z_next = self.controller.advance_held(&z, &out, period);
+                    if !z_next.is_finite() {
+                        return Err(SimError::NonFinite {
+                            t,
+                            stage_t: t + period,
+                            what: "controller state",
+                        });
+                    }
+                    z = z_next;
+                }
+            }
+            rec.record(&self.plant, t, &x, &r, &held, &diagnostics)?;
+            if k == n {
+                break;
+            }
+            let h = self.config.time(k + 1, n) - t;
+            let next = integrator.step(&x, t, h, |stage_t, s| {
+                self.plant_derivative(t, stage_t, s, &held)
+            })?;
+            if !next.is_finite() {
+                return Err(SimError::NonFinite {
+                    t,
+                    stage_t: t + h,
+                    what: "plant state",
+                });
+            }
+            x = next;
+            rec.steps += 1;
+        }
+        Ok(())
+    }
+}
