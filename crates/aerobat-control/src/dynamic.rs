@@ -1,0 +1,246 @@
+//! The moving-frame dynamic feedback of Konz & Rudolph §4.1: the thrust is extended by two
+//! integrators, ξ = (ξ₁, ξ₂) = (f/m, ḟ/m), so that the world-coordinate position error
+//! d = r − r_R obeys the designed 4th-order linear dynamics (19) exactly, and the twist error δ
+//! the 2nd-order dynamics (17).
+
+use aerobat_core::{
+    ControlError, ControlOutput, Controller, Diagnostics, ReferenceSample, RigidBodyParams,
+    RigidBodyState, Singularity, Wrench,
+};
+use nalgebra::{Vector2, Vector3};
+
+use crate::gains::DynamicGains;
+use crate::inversion::{AttitudeError, check_finite, invert, torque_for};
+use crate::thresholds::Thresholds;
+
+/// How [`DynamicFeedback`] chooses its initial state ξ(0).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum InitialThrust {
+    /// ξ(0) = (f_R/m, ḟ_R/m) = (`specific_thrust[0]`, `specific_thrust[1]`) of the reference
+    /// sample at t₀: the nominal thrust and its rate. For a reference whose thrust axis ē_z is
+    /// that of its own position (the flatness map) and a body thrust axis on ē_z, this makes
+    /// d̈(0) = 0.
+    #[default]
+    Nominal,
+    /// An explicit ξ(0) = (f/m, ḟ/m), m/s² and m/s³.
+    Explicit(Vector2<f64>),
+}
+
+/// The dynamic feedback (§4.1).
+///
+/// Controller state ξ = (ξ₁, ξ₂) = (f/m, ḟ/m) with ξ̇₁ = ξ₂, ξ̇₂ = u (integrated by the
+/// simulator). Each evaluation
+/// 1. forms d = r − r_R, ḋ = v − ṙ_R, d̈ = g + R e₃ ξ₁ − r̈_R and
+///    d⁽³⁾ = R(ω × e₃)ξ₁ + R e₃ ξ₂ − r_R⁽³⁾ (20), with g the reference sample's `gravity_world`;
+/// 2. commands d⁽⁴⁾ = −Λ₃d⁽³⁾ − Λ₂d̈ − Λ₁ḋ − Λ₀d (19, Λᵢ diagonal in world coordinates) and
+///    δ̈ = −λ_{δ,1}δ̇ − λ_{δ,0}δ (17);
+/// 3. inverts r⁽⁴⁾ = r_R⁽⁴⁾ + d⁽⁴⁾ and δ̈ into ω̇ and u = ξ̇₂ ([`invert`]);
+/// 4. applies f = mξ₁ and τ = Θω̇ + ω × Θω (15), with the controller's own model (m, Θ).
+///
+/// In closed loop with a plant matching the model, d(t) is exactly the solution of (19) from
+/// (d, ḋ, d̈, d⁽³⁾)(0), and δ(t) that of (17). Singular where |ξ₁| ≤ the free-fall threshold
+/// (margin ξ₁) and where 1 + D_zᶻ ≤ the antipodal threshold (margin 1 + D_zᶻ). ξ₁ < 0 (thrust
+/// reversed) is not singular and is applied as computed.
+///
+/// # Example
+/// ```
+/// use aerobat_control::{DynamicFeedback, DynamicGains};
+/// use aerobat_core::{Controller, ReferenceSample, RigidBodyParams, RigidBodyState, standard_gravity};
+/// use approx::assert_relative_eq;
+/// use nalgebra::Vector3;
+/// let params = RigidBodyParams::diagonal(0.8, [0.005, 0.005, 0.009])?;
+/// let law = DynamicFeedback::new(params, DynamicGains::default());
+/// let r = ReferenceSample::hover(0.0, Vector3::zeros(), 0.0, standard_gravity());
+/// let x = RigidBodyState::at_rest(Vector3::zeros());
+/// let xi = law.initial_state(0.0, &x, &r);
+/// let out = law.evaluate(0.0, &x, &xi, &r)?;
+/// assert_relative_eq!(out.wrench.thrust, 0.8 * 9.81, epsilon = 1e-12);
+/// assert_relative_eq!(out.wrench.torque_body.norm(), 0.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DynamicFeedback {
+    params: RigidBodyParams,
+    gains: DynamicGains,
+    thresholds: Thresholds,
+    initial_thrust: InitialThrust,
+    /// Λᵢ's diagonals (x, y, z) for i = 0…3, cached from `gains`.
+    lambda: [Vector3<f64>; 4],
+}
+
+impl DynamicFeedback {
+    /// The dynamic feedback for the model `params` (the controller's own (m, Θ), which may
+    /// differ from the plant's) with `gains`, default [`Thresholds`] and
+    /// [`InitialThrust::Nominal`].
+    #[must_use]
+    pub fn new(params: RigidBodyParams, gains: DynamicGains) -> Self {
+        let p = gains.position();
+        let lambda = core::array::from_fn(|i| {
+            Vector3::new(
+                p[0].coefficients()[i],
+                p[1].coefficients()[i],
+                p[2].coefficients()[i],
+            )
+        });
+        Self {
+            params,
+            gains,
+            thresholds: Thresholds::default(),
+            initial_thrust: InitialThrust::Nominal,
+            lambda,
+        }
+    }
+
+    /// The same law with other singularity thresholds.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_control::{DynamicFeedback, DynamicGains, Thresholds};
+    /// use aerobat_core::RigidBodyParams;
+    /// let params = RigidBodyParams::diagonal(0.8, [0.005, 0.005, 0.009])?;
+    /// let law = DynamicFeedback::new(params, DynamicGains::default())
+    ///     .with_thresholds(Thresholds::new(0.5, 1e-3, 1e-2)?);
+    /// assert_eq!(law.thresholds().free_fall(), 0.5);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn with_thresholds(mut self, thresholds: Thresholds) -> Self {
+        self.thresholds = thresholds;
+        self
+    }
+
+    /// The same law with another choice of ξ(0).
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_control::{DynamicFeedback, DynamicGains, InitialThrust};
+    /// use aerobat_core::{Controller, ReferenceSample, RigidBodyParams, RigidBodyState, standard_gravity};
+    /// use nalgebra::{Vector2, Vector3};
+    /// let params = RigidBodyParams::diagonal(0.8, [0.005, 0.005, 0.009])?;
+    /// let law = DynamicFeedback::new(params, DynamicGains::default())
+    ///     .with_initial_thrust(InitialThrust::Explicit(Vector2::new(12.0, 0.5)));
+    /// let r = ReferenceSample::hover(0.0, Vector3::zeros(), 0.0, standard_gravity());
+    /// let xi = law.initial_state(0.0, &RigidBodyState::at_rest(Vector3::zeros()), &r);
+    /// assert_eq!(xi, Vector2::new(12.0, 0.5));
+    /// # Ok::<(), aerobat_core::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn with_initial_thrust(mut self, initial_thrust: InitialThrust) -> Self {
+        self.initial_thrust = initial_thrust;
+        self
+    }
+
+    /// The controller's model of the vehicle.
+    #[must_use]
+    pub fn params(&self) -> &RigidBodyParams {
+        &self.params
+    }
+
+    /// The gains in use.
+    #[must_use]
+    pub fn gains(&self) -> &DynamicGains {
+        &self.gains
+    }
+
+    /// The singularity thresholds in use.
+    #[must_use]
+    pub fn thresholds(&self) -> &Thresholds {
+        &self.thresholds
+    }
+
+    /// The choice of ξ(0).
+    #[must_use]
+    pub fn initial_thrust(&self) -> &InitialThrust {
+        &self.initial_thrust
+    }
+}
+
+impl Controller for DynamicFeedback {
+    type State = Vector2<f64>;
+
+    /// ξ(0) per [`InitialThrust`] (default: the reference's nominal f_R/m and ḟ_R/m at t₀).
+    fn initial_state(&self, _t: f64, _x: &RigidBodyState, r: &ReferenceSample) -> Vector2<f64> {
+        match self.initial_thrust {
+            InitialThrust::Nominal => Vector2::new(r.specific_thrust[0], r.specific_thrust[1]),
+            InitialThrust::Explicit(xi) => xi,
+        }
+    }
+
+    fn evaluate(
+        &self,
+        _t: f64,
+        x: &RigidBodyState,
+        z: &Vector2<f64>,
+        r: &ReferenceSample,
+    ) -> Result<ControlOutput<Vector2<f64>>, ControlError> {
+        check_finite(x, z.as_slice(), r)?;
+        let attitude = AttitudeError::new(x, r, self.thresholds.antipodal())?;
+        let (xi1, xi2) = (z.x, z.y);
+        if !(xi1.abs() > self.thresholds.free_fall()) {
+            return Err(ControlError::Singular {
+                singularity: Singularity::FreeFall,
+                margin: xi1,
+            });
+        }
+        let rd = &r.position_derivatives;
+        let rot = x.world_from_body.matrix();
+        let w = &x.omega_body;
+        let thrust_axis = rot.column(2).into_owned();
+        // ω × e₃ = (ωʸ, −ωˣ, 0)
+        let w_e3 = Vector3::new(w.y, -w.x, 0.0);
+        let d0 = x.position_world - rd[0];
+        let d1 = x.velocity_world - rd[1];
+        // (20a), (20b)
+        let d2 = r.gravity_world + thrust_axis * xi1 - rd[2];
+        let d3 = rot * (w_e3 * xi1) + thrust_axis * xi2 - rd[3];
+        // (19)
+        let d4 = -(self.lambda[3].component_mul(&d3)
+            + self.lambda[2].component_mul(&d2)
+            + self.lambda[1].component_mul(&d1)
+            + self.lambda[0].component_mul(&d0));
+        let snap = rd[4] + d4;
+        let tt = attitude.tilt_twist();
+        // (17)
+        let delta = tt.twist();
+        let delta_ddot = self.gains.twist().command(&[delta, attitude.twist_rate()]);
+        let inv = invert(x, &attitude, z, &snap, delta_ddot);
+        let wrench = Wrench::new(
+            self.params.mass() * xi1,
+            torque_for(&self.params, w, &inv.angular_acceleration_body),
+        );
+        if !wrench.is_finite() {
+            return Err(ControlError::NonFinite { what: "wrench" });
+        }
+        let state_derivative = Vector2::new(xi2, inv.xi2_dot);
+        if !inv.xi2_dot.is_finite() {
+            return Err(ControlError::NonFinite {
+                what: "controller state derivative",
+            });
+        }
+        let diagnostics = Diagnostics {
+            tilt_angle: attitude.tilt_angle(),
+            twist_angle: delta,
+            thrust_axis_alignment: attitude.thrust_axis_alignment(),
+            free_fall_margin: xi1,
+            singularity_margin: tt.margin(),
+            position_error_reference: r.world_from_reference.inverse() * d0,
+        };
+        Ok(ControlOutput {
+            wrench,
+            state_derivative,
+            diagnostics,
+        })
+    }
+
+    /// The exact update of the double integrator ξ̇₁ = ξ₂, ξ̇₂ = u with u held:
+    /// ξ₁ ← ξ₁ + hξ₂ + h²u/2, ξ₂ ← ξ₂ + hu.
+    fn advance_held(
+        &self,
+        z: &Vector2<f64>,
+        output: &ControlOutput<Vector2<f64>>,
+        h: f64,
+    ) -> Vector2<f64> {
+        let u = output.state_derivative.y;
+        Vector2::new(z.x + h * z.y + 0.5 * h * h * u, z.y + h * u)
+    }
+}

@@ -1,0 +1,54 @@
+//! The design-time error of this crate: what can go wrong when poles, gains or thresholds are
+//! chosen. Run-time failures of a control law are [`aerobat_core::ControlError`].
+
+/// Why a gain or threshold choice was rejected.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ControlDesignError {
+    /// A pole has a NaN or infinite part.
+    #[error("pole {index} is not finite ({re} + {im}i)")]
+    NonFinitePole {
+        /// Position of the pole in the list given.
+        index: usize,
+        /// Real part, rad/s.
+        re: f64,
+        /// Imaginary part, rad/s.
+        im: f64,
+    },
+    /// A pole is not in the open left half plane: the error dynamics would not be asymptotically
+    /// stable.
+    #[error(
+        "pole {index} has real part {re} >= 0 (the error dynamics would not be asymptotically stable)"
+    )]
+    UnstablePole {
+        /// Position of the pole in the list given.
+        index: usize,
+        /// Its real part, rad/s.
+        re: f64,
+    },
+    /// The poles given do not match the order of the subsystem (a conjugate pair counts twice).
+    #[error("{subsystem} needs {expected} poles, got {got} (a conjugate pair counts as two)")]
+    WrongPoleCount {
+        /// The subsystem the poles were meant for.
+        subsystem: &'static str,
+        /// The order of the subsystem.
+        expected: usize,
+        /// How many poles were given.
+        got: usize,
+    },
+    /// The characteristic polynomial of finite poles overflowed.
+    #[error("the gains of poles this large are not finite (coefficient {index} = {value})")]
+    NonFiniteGain {
+        /// Which coefficient (of s^index).
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// A singularity threshold is negative, NaN or infinite.
+    #[error("threshold {name} must be finite and non-negative, got {value}")]
+    InvalidThreshold {
+        /// The threshold.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+}

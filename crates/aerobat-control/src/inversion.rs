@@ -1,0 +1,321 @@
+//! What both moving-frame feedbacks share: the attitude error D = R_Rᵀ R with its tilt–twist
+//! decomposition and rates ([`AttitudeError`]), the inversion of a commanded r⁽⁴⁾ and δ̈ into
+//! the body angular acceleration ω̇ and ξ̇₂ = f̈/m ([`invert`], NOTES "One inversion shared by both
+//! controllers"), the static feedback (15) τ = Θω̇ + ω × Θω, and the transport of derivatives
+//! between the world and the moving reference frame (R_Rᵀ d⁽ⁿ⁾ = Σ C(n,k) M_k d̄⁽ⁿ⁻ᵏ⁾).
+
+use aerobat_core::{ControlError, ReferenceSample, RigidBodyParams, RigidBodyState, Singularity};
+use aerobat_so3::{So3Error, TiltTwist};
+use nalgebra::{Rotation3, Vector2, Vector3};
+
+/// The attitude error D = R_Rᵀ R of a state against a reference sample, its tilt–twist
+/// decomposition D = P·Δ, and the angular velocities the inversion needs, all in body
+/// coordinates.
+///
+/// # Example
+/// ```
+/// use aerobat_control::AttitudeError;
+/// use aerobat_core::{ReferenceSample, RigidBodyState, standard_gravity};
+/// use aerobat_so3::rot_z;
+/// use approx::assert_relative_eq;
+/// use nalgebra::Vector3;
+/// let r = ReferenceSample::hover(0.0, Vector3::zeros(), 0.0, standard_gravity());
+/// let mut x = RigidBodyState::at_rest(Vector3::zeros());
+/// x.world_from_body = rot_z(0.5);
+/// x.omega_body = Vector3::new(0.0, 0.0, 0.2);
+/// let e = AttitudeError::new(&x, &r, 1e-6)?;
+/// assert_relative_eq!(e.tilt_twist().twist(), 0.5, epsilon = 1e-15);
+/// assert_relative_eq!(e.twist_rate(), 0.2, epsilon = 1e-15);
+/// # Ok::<(), aerobat_core::ControlError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AttitudeError {
+    reference_from_body: Rotation3<f64>,
+    tilt_twist: TiltTwist,
+    omega_reference_body: Vector3<f64>,
+    omega_reference_dot_body: Vector3<f64>,
+    omega_error_body: Vector3<f64>,
+    twist_rate: f64,
+}
+
+impl AttitudeError {
+    /// Computes D = R_Rᵀ R, its decomposition, ω_D = ω − Dᵀω̄_R (14) and δ̇.
+    ///
+    /// Fails with `ControlError::Singular { singularity: AntipodalThrust, margin: 1 + D_zᶻ }`
+    /// when 1 + D_zᶻ ≤ `min_margin`, and with `ControlError::NonFinite` on non-finite input.
+    pub fn new(
+        x: &RigidBodyState,
+        r: &ReferenceSample,
+        min_margin: f64,
+    ) -> Result<Self, ControlError> {
+        let d = r.world_from_reference.inverse() * x.world_from_body;
+        let tilt_twist =
+            TiltTwist::from_rotation_with_margin(&d, min_margin).map_err(|e| match e {
+                So3Error::Singular { margin } => ControlError::Singular {
+                    singularity: Singularity::AntipodalThrust,
+                    margin,
+                },
+                So3Error::NonFinite { .. } => ControlError::NonFinite {
+                    what: "attitude error",
+                },
+            })?;
+        let dt = d.inverse();
+        let omega_reference_body = dt * r.omega_derivatives[0];
+        let omega_reference_dot_body = dt * r.omega_derivatives[1];
+        let omega_error_body = x.omega_body - omega_reference_body;
+        let m = d.matrix();
+        // δ̇ = ω_Dᶻ − (D_zˣ ω_Pˣ + D_zʸ ω_Pʸ)/(1 + D_zᶻ) with (ω_Pˣ, ω_Pʸ) = Rz₂(δ)(ω_Dˣ, ω_Dʸ)
+        // (NOTES, (10)–(12)). Since (D_zˣ, D_zʸ)·Rz₂(δ) = −(D₂₀, D₂₁) (the last row of D = P·Δ),
+        // δ̇ = ω_Dᶻ + (D₂₀ ω_Dˣ + D₂₁ ω_Dʸ)/(1 + D_zᶻ), with no trigonometry.
+        let twist_rate = omega_error_body.z
+            + tilt_twist.inv_margin()
+                * (m[(2, 0)] * omega_error_body.x + m[(2, 1)] * omega_error_body.y);
+        Ok(Self {
+            reference_from_body: d,
+            tilt_twist,
+            omega_reference_body,
+            omega_reference_dot_body,
+            omega_error_body,
+            twist_rate,
+        })
+    }
+
+    /// D = R_Rᵀ R: body coordinates → reference coordinates.
+    #[must_use]
+    #[inline]
+    pub fn reference_from_body(&self) -> &Rotation3<f64> {
+        &self.reference_from_body
+    }
+
+    /// The tilt–twist decomposition of D.
+    #[must_use]
+    #[inline]
+    pub fn tilt_twist(&self) -> &TiltTwist {
+        &self.tilt_twist
+    }
+
+    /// Dᵀω̄_R: the reference angular velocity in body coordinates, rad/s.
+    #[must_use]
+    #[inline]
+    pub fn omega_reference_body(&self) -> &Vector3<f64> {
+        &self.omega_reference_body
+    }
+
+    /// ω_D = ω − Dᵀω̄_R (14), body coordinates, rad/s.
+    #[must_use]
+    #[inline]
+    pub fn omega_error_body(&self) -> &Vector3<f64> {
+        &self.omega_error_body
+    }
+
+    /// δ̇, rad/s.
+    #[must_use]
+    #[inline]
+    pub fn twist_rate(&self) -> f64 {
+        self.twist_rate
+    }
+
+    /// D_zᶻ = ⟨ē_z, e_z⟩.
+    #[must_use]
+    #[inline]
+    pub fn thrust_axis_alignment(&self) -> f64 {
+        self.reference_from_body.matrix()[(2, 2)]
+    }
+
+    /// The tilt error α = ∠(ē_z, e_z) = atan2(√((D_zˣ)² + (D_zʸ)²), D_zᶻ) ∈ [0, π], rad
+    /// (accurate near 0 and π, where arccos D_zᶻ is not).
+    #[must_use]
+    #[inline]
+    pub fn tilt_angle(&self) -> f64 {
+        let m = self.reference_from_body.matrix();
+        let (x, y) = (m[(0, 2)], m[(1, 2)]);
+        f64::atan2((x * x + y * y).sqrt(), m[(2, 2)])
+    }
+}
+
+/// 0 when every entry is finite, NaN otherwise (branch-free: a finite v gives v·0 = ±0).
+#[inline]
+fn zero_if_finite(values: &[Vector3<f64>]) -> f64 {
+    values
+        .iter()
+        .fold(0.0, |acc, v| acc + v.x * 0.0 + v.y * 0.0 + v.z * 0.0)
+}
+
+/// Checks the inputs of a law for NaN and ∞ (the state, the controller state `z` and the
+/// reference sample), naming the first offending one.
+pub(crate) fn check_finite(
+    x: &RigidBodyState,
+    z: &[f64],
+    r: &ReferenceSample,
+) -> Result<(), ControlError> {
+    let m = x.world_from_body.matrix();
+    let rr = r.world_from_reference.matrix();
+    let mut acc = zero_if_finite(&[x.position_world, x.velocity_world, x.omega_body])
+        + zero_if_finite(&r.position_derivatives)
+        + zero_if_finite(&r.omega_derivatives)
+        + (r.gravity_world.x + r.gravity_world.y + r.gravity_world.z) * 0.0
+        + (r.t + r.specific_thrust[0] + r.specific_thrust[1] + r.specific_thrust[2]) * 0.0;
+    for k in 0..9 {
+        acc += m[k] * 0.0 + rr[k] * 0.0;
+    }
+    for v in z {
+        acc += v * 0.0;
+    }
+    if acc == 0.0 {
+        return Ok(());
+    }
+    // Slow path: say which input it was.
+    Err(ControlError::NonFinite {
+        what: if !aerobat_core::State::is_finite(x) {
+            "rigid-body state"
+        } else if !z.iter().all(|v| v.is_finite()) {
+            "controller state"
+        } else {
+            "reference"
+        },
+    })
+}
+
+/// The result of [`invert`]: the body angular acceleration and ξ̇₂ = f̈/m that realize a
+/// commanded r⁽⁴⁾ and δ̈.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inversion {
+    /// ω̇ in body coordinates, rad/s².
+    pub angular_acceleration_body: Vector3<f64>,
+    /// ξ̇₂ = f̈/m, m/s⁴ (the dynamic feedback's input u; implied and unused by the quasi-static
+    /// feedback).
+    pub xi2_dot: f64,
+}
+
+/// The inversion shared by both moving-frame feedbacks: given the specific thrust
+/// ξ = (ξ₁, ξ₂) = (f/m, ḟ/m), a commanded snap r⁽⁴⁾ (world, m/s⁴) and a commanded twist
+/// acceleration δ̈ (rad/s²), returns the ω̇ and ξ̇₂ that realize them.
+///
+/// From r⁽⁴⁾ = R[ω × (ω × e₃)ξ₁ + (ω̇ × e₃)ξ₁ + 2(ω × e₃)ξ₂ + e₃ξ̇₂], with
+/// a = Rᵀr⁽⁴⁾ − ω × (ω × e₃)ξ₁ − 2(ω × e₃)ξ₂: ω̇ʸ = aˣ/ξ₁, ω̇ˣ = −aʸ/ξ₁, ξ̇₂ = aᶻ. With b = Dᵀē_z
+/// (the last row of D) and k = 1/(1 + D_zᶻ), differentiating δ̇ = ω_Dᶻ + k(bˣω_Dˣ + bʸω_Dʸ)
+/// with ḃ = b × ω_D gives
+/// δ̈ = ω̇_Dᶻ + k(bˣω̇_Dˣ + bʸω̇_Dʸ) − k ḃᶻ δ̇, where ω̇_D = ω̇ + ω × (Dᵀω̄_R) − Dᵀω̄̇_R;
+/// its coefficient of ω̇ᶻ is 1, which fixes ω̇ᶻ.
+///
+/// Precondition: ξ₁ ≠ 0 (callers check free fall first); otherwise the result is not finite.
+/// Does not allocate or panic.
+///
+/// # Example
+/// ```
+/// use aerobat_control::{AttitudeError, invert};
+/// use aerobat_core::{ReferenceSample, RigidBodyState, standard_gravity};
+/// use approx::assert_relative_eq;
+/// use nalgebra::{Vector2, Vector3};
+/// // Hovering level: a snap along world x needs pitch acceleration ω̇ʸ = r⁽⁴⁾ˣ/ξ₁.
+/// let r = ReferenceSample::hover(0.0, Vector3::zeros(), 0.0, standard_gravity());
+/// let x = RigidBodyState::at_rest(Vector3::zeros());
+/// let e = AttitudeError::new(&x, &r, 1e-6)?;
+/// let inv = invert(&x, &e, &Vector2::new(9.81, 0.0), &Vector3::new(1.0, 0.0, 0.5), 0.0);
+/// assert_relative_eq!(inv.angular_acceleration_body, Vector3::new(0.0, 1.0 / 9.81, 0.0), epsilon = 1e-15);
+/// assert_relative_eq!(inv.xi2_dot, 0.5);
+/// # Ok::<(), aerobat_core::ControlError>(())
+/// ```
+#[must_use]
+pub fn invert(
+    x: &RigidBodyState,
+    attitude: &AttitudeError,
+    xi: &Vector2<f64>,
+    snap_world: &Vector3<f64>,
+    twist_acceleration: f64,
+) -> Inversion {
+    let w = &x.omega_body;
+    let (xi1, xi2) = (xi.x, xi.y);
+    // ω × e₃ = (ωʸ, −ωˣ, 0)
+    let w_e3 = Vector3::new(w.y, -w.x, 0.0);
+    let a = x.world_from_body.inverse() * snap_world - w.cross(&w_e3) * xi1 - w_e3 * (2.0 * xi2);
+    let inv_xi1 = 1.0 / xi1;
+    let wdot_x = -a.y * inv_xi1;
+    let wdot_y = a.x * inv_xi1;
+    // ω̇_D = ω̇ + c with c = ω × (Dᵀω̄_R) − Dᵀω̄̇_R.
+    let c = w.cross(&attitude.omega_reference_body) - attitude.omega_reference_dot_body;
+    let m = attitude.reference_from_body.matrix();
+    let (bx, by) = (m[(2, 0)], m[(2, 1)]);
+    let k = attitude.tilt_twist.inv_margin();
+    let wd = &attitude.omega_error_body;
+    let bz_dot = bx * wd.y - by * wd.x;
+    let wd_dot_x = wdot_x + c.x;
+    let wd_dot_y = wdot_y + c.y;
+    let wd_dot_z =
+        twist_acceleration - k * (bx * wd_dot_x + by * wd_dot_y) + k * bz_dot * attitude.twist_rate;
+    Inversion {
+        angular_acceleration_body: Vector3::new(wdot_x, wdot_y, wd_dot_z - c.z),
+        xi2_dot: a.z,
+    }
+}
+
+/// The torque of the static feedback (15): τ = Θω̇ + ω × Θω (body coordinates, N·m).
+///
+/// # Example
+/// ```
+/// use aerobat_control::torque_for;
+/// use aerobat_core::RigidBodyParams;
+/// use approx::assert_relative_eq;
+/// use nalgebra::Vector3;
+/// let p = RigidBodyParams::diagonal(0.8, [0.005, 0.005, 0.009])?;
+/// let tau = torque_for(&p, &Vector3::zeros(), &Vector3::new(1.0, 0.0, 0.0));
+/// assert_relative_eq!(tau, Vector3::new(0.005, 0.0, 0.0));
+/// # Ok::<(), aerobat_core::ParamError>(())
+/// ```
+#[must_use]
+#[inline]
+pub fn torque_for(
+    params: &RigidBodyParams,
+    omega_body: &Vector3<f64>,
+    angular_acceleration_body: &Vector3<f64>,
+) -> Vector3<f64> {
+    let theta = params.inertia();
+    theta * angular_acceleration_body + omega_body.cross(&(theta * omega_body))
+}
+
+/// Binomial coefficients C(j, i) for j, i ≤ 3.
+const BINOMIAL: [[f64; 4]; 4] = [
+    [1.0, 0.0, 0.0, 0.0],
+    [1.0, 1.0, 0.0, 0.0],
+    [1.0, 2.0, 1.0, 0.0],
+    [1.0, 3.0, 3.0, 1.0],
+];
+
+/// Reference coordinates of the `ORDER`-th world derivative of a vector given in reference
+/// coordinates: with d = R_R d̄ and `jet` = (d̄, d̄̇, …, d̄⁽⁴⁾), returns
+/// R_Rᵀ d⁽ⁿ⁾ = Tⁿ d̄ = Σ_k C(n,k) M_k d̄⁽ⁿ⁻ᵏ⁾, n = `ORDER` ≤ 4, where T = d/dt + ω̄_R × is the
+/// transport operator and `omega` = (ω̄_R, ω̄̇_R, ω̄̈_R, ω̄⃛_R). Entries of `jet` above `ORDER`
+/// are ignored.
+///
+/// One application of T maps a jet (v, v̇, …) to (Tv)⁽ʲ⁾ = v⁽ʲ⁺¹⁾ + Σᵢ C(j,i) ω̄⁽ⁱ⁾ × v⁽ʲ⁻ⁱ⁾.
+/// The order is a constant so that the loops unroll and their bounds checks vanish.
+#[must_use]
+#[inline]
+pub(crate) fn transport<const ORDER: usize>(
+    omega: &[Vector3<f64>; 4],
+    jet: &[Vector3<f64>; 5],
+) -> Vector3<f64> {
+    const {
+        assert!(
+            ORDER <= 4,
+            "the transport is implemented up to the 4th derivative"
+        )
+    };
+    let mut current = *jet;
+    for level in 0..ORDER {
+        let len = ORDER - level;
+        let mut next = [Vector3::zeros(); 5];
+        for (j, slot) in next.iter_mut().enumerate().take(len) {
+            let mut acc = current[j + 1];
+            for i in 0..=j {
+                acc += omega[i].cross(&current[j - i]) * BINOMIAL[j][i];
+            }
+            *slot = acc;
+        }
+        current = next;
+    }
+    current[0]
+}
+
+#[cfg(test)]
+mod tests;

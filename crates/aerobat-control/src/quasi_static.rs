@@ -1,0 +1,209 @@
+//! The moving-frame quasi-static feedback of Konz & Rudolph §4.2: no controller state; the
+//! position error in reference coordinates d̄ = R_Rᵀ(r − r_R) obeys 2nd-order linear dynamics
+//! (21a) along the reference thrust axis ē_z and 4th-order dynamics (21b) along ē_x, ē_y, with
+//! the thrust solved from the force balance (23) (NOTES form, which avoids errata 7 and 8).
+
+use aerobat_core::{
+    ControlError, ControlOutput, Controller, Diagnostics, ReferenceSample, RigidBodyParams,
+    RigidBodyState, Singularity, Wrench,
+};
+use nalgebra::{Vector2, Vector3};
+
+use crate::gains::QuasiStaticGains;
+use crate::inversion::{AttitudeError, check_finite, invert, torque_for, transport};
+use crate::thresholds::Thresholds;
+
+/// The quasi-static feedback (§4.2).
+///
+/// Each evaluation, in reference coordinates (transport R_Rᵀd⁽ⁿ⁾ = Σ_k C(n,k) M_k d̄⁽ⁿ⁻ᵏ⁾,
+/// M₀ = I, M_{k+1} = hat(ω̄_R)M_k + Ṁ_k):
+/// 1. d̄ = R_Rᵀd, d̄̇ = R_Rᵀḋ − ω̄_R × d̄ from the state;
+/// 2. d̄̈ᶻ = −λ_{z,1}d̄̇ᶻ − λ_{z,0}d̄ᶻ (21a); the force balance R_Rᵀ(r̈_R − g) + R_Rᵀd̈ = D e₃ ξ₁
+///    gives ξ₁ = f/m from its z-row (dividing by D_zᶻ) and d̄̈ˣ, d̄̈ʸ from its x, y rows;
+/// 3. its derivative R_Rᵀr_R⁽³⁾ + R_Rᵀd⁽³⁾ = D[(ω × e₃)ξ₁ + e₃ξ₂] gives ξ₂ = ḟ/m and d̄⁽³⁾ˣʸ
+///    the same way, with d̄⁽³⁾ᶻ from (21a) differentiated;
+/// 4. d̄⁽⁴⁾ˣʸ from (21b), d̄⁽⁴⁾ᶻ from (21a) differentiated twice; the commanded
+///    r⁽⁴⁾ = r_R⁽⁴⁾ + R_R Σ_k C(4,k) M_k d̄⁽⁴⁻ᵏ⁾ and δ̈ of (17) are inverted into ω̇
+///    ([`invert`], whose ξ̇₂ is implied and not applied);
+/// 5. f = mξ₁, τ = Θω̇ + ω × Θω (15), with the controller's own model (m, Θ).
+///
+/// Needs ω̄_R up to its third derivative (r_R⁽⁶⁾, erratum 10). Singular where |D_zᶻ| ≤ the
+/// orthogonal threshold (margin D_zᶻ, the separatrix det M = m²D_zᶻ of (23)), where
+/// 1 + D_zᶻ ≤ the antipodal threshold (margin 1 + D_zᶻ) and where the solved |ξ₁| ≤ the free-fall
+/// threshold (margin ξ₁). Beyond the separatrix (D_zᶻ < 0) the solved thrust is negative: that
+/// is the law (it converges upside down), and it is applied as computed.
+///
+/// # Example
+/// ```
+/// use aerobat_control::{QuasiStaticFeedback, QuasiStaticGains};
+/// use aerobat_core::{Controller, ReferenceSample, RigidBodyParams, RigidBodyState, standard_gravity};
+/// use approx::assert_relative_eq;
+/// use nalgebra::Vector3;
+/// let params = RigidBodyParams::diagonal(0.8, [0.005, 0.005, 0.009])?;
+/// let law = QuasiStaticFeedback::new(params, QuasiStaticGains::default());
+/// let r = ReferenceSample::hover(0.0, Vector3::zeros(), 0.0, standard_gravity());
+/// // 0.1 m below the reference: (21a) asks for d̄̈ᶻ = λ_{z,0}·0.1 = 0.225 m/s² more.
+/// let x = RigidBodyState::at_rest(Vector3::new(0.0, 0.0, -0.1));
+/// let out = law.evaluate(0.0, &x, &(), &r)?;
+/// assert_relative_eq!(out.wrench.thrust, 0.8 * (9.81 + 0.225), epsilon = 1e-12);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QuasiStaticFeedback {
+    params: RigidBodyParams,
+    gains: QuasiStaticGains,
+    thresholds: Thresholds,
+    /// Lateral Λ̄_{o,i} diagonals (x, y) for i = 0…3, cached from `gains`.
+    lambda_lateral: [Vector2<f64>; 4],
+}
+
+impl QuasiStaticFeedback {
+    /// The quasi-static feedback for the model `params` (the controller's own (m, Θ)) with
+    /// `gains` and default [`Thresholds`].
+    #[must_use]
+    pub fn new(params: RigidBodyParams, gains: QuasiStaticGains) -> Self {
+        let l = gains.lateral();
+        let lambda_lateral =
+            core::array::from_fn(|i| Vector2::new(l[0].coefficients()[i], l[1].coefficients()[i]));
+        Self {
+            params,
+            gains,
+            thresholds: Thresholds::default(),
+            lambda_lateral,
+        }
+    }
+
+    /// The same law with other singularity thresholds.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_control::{QuasiStaticFeedback, QuasiStaticGains, Thresholds};
+    /// use aerobat_core::RigidBodyParams;
+    /// let params = RigidBodyParams::diagonal(0.8, [0.005, 0.005, 0.009])?;
+    /// let law = QuasiStaticFeedback::new(params, QuasiStaticGains::default())
+    ///     .with_thresholds(Thresholds::new(0.5, 1e-3, 1e-2)?);
+    /// assert_eq!(law.thresholds().free_fall(), 0.5);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn with_thresholds(mut self, thresholds: Thresholds) -> Self {
+        self.thresholds = thresholds;
+        self
+    }
+
+    /// The controller's model of the vehicle.
+    #[must_use]
+    pub fn params(&self) -> &RigidBodyParams {
+        &self.params
+    }
+
+    /// The gains in use.
+    #[must_use]
+    pub fn gains(&self) -> &QuasiStaticGains {
+        &self.gains
+    }
+
+    /// The singularity thresholds in use.
+    #[must_use]
+    pub fn thresholds(&self) -> &Thresholds {
+        &self.thresholds
+    }
+}
+
+impl Controller for QuasiStaticFeedback {
+    type State = ();
+
+    fn initial_state(&self, _t: f64, _x: &RigidBodyState, _r: &ReferenceSample) {}
+
+    fn evaluate(
+        &self,
+        _t: f64,
+        x: &RigidBodyState,
+        _z: &(),
+        r: &ReferenceSample,
+    ) -> Result<ControlOutput<()>, ControlError> {
+        check_finite(x, &[], r)?;
+        let attitude = AttitudeError::new(x, r, self.thresholds.antipodal())?;
+        let tt = attitude.tilt_twist();
+        let d_z = tt.thrust_axis();
+        if !(d_z.z.abs() > self.thresholds.orthogonal()) {
+            return Err(ControlError::Singular {
+                singularity: Singularity::OrthogonalThrust,
+                margin: d_z.z,
+            });
+        }
+        let inv_dzz = 1.0 / d_z.z;
+        let rd = &r.position_derivatives;
+        let omega = &r.omega_derivatives;
+        let reference_from_world = r.world_from_reference.inverse();
+        let along = self.gains.along();
+        let lz = along.coefficients();
+        let mut jet = [Vector3::zeros(); 5];
+        // 1. d̄, d̄̇ from the state.
+        jet[0] = reference_from_world * (x.position_world - rd[0]);
+        jet[1] = reference_from_world * (x.velocity_world - rd[1]) - omega[0].cross(&jet[0]);
+        // 2. (21a) and the force balance: R_Rᵀ(r̈_R − g) + d̄̈ + K₂ = D_z ξ₁.
+        let dz2 = along.command(&[jet[0].z, jet[1].z]);
+        let a2 = reference_from_world * (rd[2] - r.gravity_world);
+        let k2 = transport::<2>(omega, &jet);
+        let xi1 = (a2.z + dz2 + k2.z) * inv_dzz;
+        if !xi1.is_finite() {
+            return Err(ControlError::NonFinite {
+                what: "specific thrust",
+            });
+        }
+        if !(xi1.abs() > self.thresholds.free_fall()) {
+            return Err(ControlError::Singular {
+                singularity: Singularity::FreeFall,
+                margin: xi1,
+            });
+        }
+        jet[2] = Vector3::new(d_z.x * xi1 - a2.x - k2.x, d_z.y * xi1 - a2.y - k2.y, dz2);
+        // 3. Its derivative: R_Rᵀr_R⁽³⁾ + d̄⁽³⁾ + K₃ = D(ω × e₃)ξ₁ + D_z ξ₂.
+        let w = &x.omega_body;
+        let u = attitude.reference_from_body() * Vector3::new(w.y, -w.x, 0.0);
+        let dz3 = -(lz[1] * jet[2].z + lz[0] * jet[1].z);
+        let a3 = reference_from_world * rd[3];
+        let k3 = transport::<3>(omega, &jet);
+        let xi2 = (a3.z + dz3 + k3.z - u.z * xi1) * inv_dzz;
+        jet[3] = Vector3::new(
+            u.x * xi1 + d_z.x * xi2 - a3.x - k3.x,
+            u.y * xi1 + d_z.y * xi2 - a3.y - k3.y,
+            dz3,
+        );
+        // 4. (21b) laterally, (21a) differentiated twice along ē_z.
+        let l = &self.lambda_lateral;
+        let lateral = |i: usize| Vector2::new(jet[i].x, jet[i].y);
+        let d4_lateral = -(l[3].component_mul(&lateral(3))
+            + l[2].component_mul(&lateral(2))
+            + l[1].component_mul(&lateral(1))
+            + l[0].component_mul(&lateral(0)));
+        let dz4 = -(lz[1] * jet[3].z + lz[0] * jet[2].z);
+        jet[4] = Vector3::new(d4_lateral.x, d4_lateral.y, dz4);
+        let snap = rd[4] + r.world_from_reference * transport::<4>(omega, &jet);
+        let delta = tt.twist();
+        let delta_ddot = self.gains.twist().command(&[delta, attitude.twist_rate()]);
+        let inv = invert(x, &attitude, &Vector2::new(xi1, xi2), &snap, delta_ddot);
+        // 5.
+        let wrench = Wrench::new(
+            self.params.mass() * xi1,
+            torque_for(&self.params, w, &inv.angular_acceleration_body),
+        );
+        if !wrench.is_finite() {
+            return Err(ControlError::NonFinite { what: "wrench" });
+        }
+        let diagnostics = Diagnostics {
+            tilt_angle: attitude.tilt_angle(),
+            twist_angle: delta,
+            thrust_axis_alignment: d_z.z,
+            free_fall_margin: xi1,
+            singularity_margin: d_z.z,
+            position_error_reference: jet[0],
+        };
+        Ok(ControlOutput {
+            wrench,
+            state_derivative: (),
+            diagnostics,
+        })
+    }
+}

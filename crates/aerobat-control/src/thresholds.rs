@@ -1,0 +1,97 @@
+//! The distances to the singular sets at which the moving-frame feedbacks stop with a typed
+//! [`aerobat_core::ControlError`] instead of dividing by (almost) zero.
+
+use aerobat_core::STANDARD_GRAVITY;
+
+use crate::error::ControlDesignError;
+
+/// Default free-fall threshold on |ξ₁| = |f/m|: 1e-3·g = 9.81e-3 m/s².
+pub const DEFAULT_FREE_FALL_THRESHOLD: f64 = 1e-3 * STANDARD_GRAVITY;
+/// Default threshold on 1 + D_zᶻ (body thrust axis antipodal to the reference one): 1e-6, a tilt
+/// error within ≈ 1.4e-3 rad of π.
+pub const DEFAULT_ANTIPODAL_THRESHOLD: f64 = 1e-6;
+/// Default threshold on |D_zᶻ| for the quasi-static thrust solve: 1e-6, a tilt error within
+/// 1e-6 rad of π/2.
+pub const DEFAULT_ORTHOGONAL_THRESHOLD: f64 = 1e-6;
+
+/// Singularity thresholds of the moving-frame feedbacks. A law fails with
+/// `ControlError::Singular` when
+/// - |ξ₁| ≤ `free_fall` (m/s²): free fall, margin ξ₁ ([`aerobat_core::Singularity::FreeFall`]);
+/// - 1 + D_zᶻ ≤ `antipodal`: the tilt–twist decomposition, margin 1 + D_zᶻ
+///   ([`aerobat_core::Singularity::AntipodalThrust`], both laws);
+/// - |D_zᶻ| ≤ `orthogonal`: the quasi-static thrust solve, margin D_zᶻ
+///   ([`aerobat_core::Singularity::OrthogonalThrust`], quasi-static law only).
+///
+/// # Example
+/// ```
+/// use aerobat_control::Thresholds;
+/// use approx::assert_relative_eq;
+/// let t = Thresholds::new(0.05, 1e-4, 1e-3)?;
+/// assert_relative_eq!(t.free_fall(), 0.05);
+/// assert!(Thresholds::new(f64::NAN, 1e-4, 1e-3).is_err());
+/// assert_relative_eq!(Thresholds::default().free_fall(), 9.81e-3);
+/// # Ok::<(), aerobat_control::ControlDesignError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Thresholds {
+    free_fall: f64,
+    antipodal: f64,
+    orthogonal: f64,
+}
+
+impl Thresholds {
+    /// Validates the thresholds (each finite and ≥ 0).
+    pub fn new(
+        free_fall: f64,
+        antipodal: f64,
+        orthogonal: f64,
+    ) -> Result<Self, ControlDesignError> {
+        for (name, value) in [
+            ("free_fall", free_fall),
+            ("antipodal", antipodal),
+            ("orthogonal", orthogonal),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(ControlDesignError::InvalidThreshold { name, value });
+            }
+        }
+        Ok(Self {
+            free_fall,
+            antipodal,
+            orthogonal,
+        })
+    }
+
+    /// Threshold on |ξ₁|, m/s².
+    #[must_use]
+    #[inline]
+    pub fn free_fall(&self) -> f64 {
+        self.free_fall
+    }
+
+    /// Threshold on 1 + D_zᶻ.
+    #[must_use]
+    #[inline]
+    pub fn antipodal(&self) -> f64 {
+        self.antipodal
+    }
+
+    /// Threshold on |D_zᶻ|.
+    #[must_use]
+    #[inline]
+    pub fn orthogonal(&self) -> f64 {
+        self.orthogonal
+    }
+}
+
+impl Default for Thresholds {
+    /// [`DEFAULT_FREE_FALL_THRESHOLD`], [`DEFAULT_ANTIPODAL_THRESHOLD`],
+    /// [`DEFAULT_ORTHOGONAL_THRESHOLD`].
+    fn default() -> Self {
+        Self {
+            free_fall: DEFAULT_FREE_FALL_THRESHOLD,
+            antipodal: DEFAULT_ANTIPODAL_THRESHOLD,
+            orthogonal: DEFAULT_ORTHOGONAL_THRESHOLD,
+        }
+    }
+}
