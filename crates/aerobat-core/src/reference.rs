@@ -119,21 +119,29 @@ impl ReferenceSample {
     }
 
     /// `true` when every field is finite.
+    ///
+    /// Branch-free: `v·0` is ±0 for finite v and NaN otherwise, so the sum of all those products
+    /// is zero exactly when every entry is finite (this runs on every controller evaluation).
     #[must_use]
     pub fn is_finite(&self) -> bool {
-        self.t.is_finite()
-            && self
-                .position_derivatives
-                .iter()
-                .chain(self.omega_derivatives.iter())
-                .chain(core::iter::once(&self.gravity_world))
-                .all(|v| v.iter().all(|c| c.is_finite()))
-            && self
-                .world_from_reference
-                .matrix()
-                .iter()
-                .all(|c| c.is_finite())
-            && self.specific_thrust.iter().all(|c| c.is_finite())
+        let mut acc = self.t * 0.0;
+        for v in self
+            .position_derivatives
+            .iter()
+            .chain(self.omega_derivatives.iter())
+        {
+            acc += v.x * 0.0 + v.y * 0.0 + v.z * 0.0;
+        }
+        let g = &self.gravity_world;
+        acc += g.x * 0.0 + g.y * 0.0 + g.z * 0.0;
+        acc += self
+            .world_from_reference
+            .matrix()
+            .iter()
+            .map(|c| c * 0.0)
+            .sum::<f64>();
+        acc += self.specific_thrust.iter().map(|c| c * 0.0).sum::<f64>();
+        acc == 0.0
     }
 }
 

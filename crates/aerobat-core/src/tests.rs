@@ -128,3 +128,29 @@ fn hover_sample_is_a_consistent_reference() {
     assert_eq!(later.t, 3.0);
     assert_eq!(later.position(), r.position());
 }
+
+#[test]
+fn reference_sample_finiteness_catches_every_field_and_accepts_huge_values() {
+    let good = ReferenceSample::hover(0.0, Vector3::new(0.0, 0.0, 2.0), 0.7, standard_gravity());
+    let mut huge = good;
+    huge.position_derivatives[3] = Vector3::new(f64::MAX, f64::MAX, -f64::MAX);
+    assert!(huge.is_finite());
+    let mutations: [fn(&mut ReferenceSample); 7] = [
+        |r| r.t = f64::NAN,
+        |r| r.position_derivatives[6].y = f64::INFINITY,
+        |r| r.omega_derivatives[3].z = f64::NAN,
+        |r| r.specific_thrust[2] = f64::NEG_INFINITY,
+        |r| r.gravity_world.x = f64::NAN,
+        |r| {
+            let mut m = *r.world_from_reference.matrix();
+            m[(1, 2)] = f64::NAN;
+            r.world_from_reference = nalgebra::Rotation3::from_matrix_unchecked(m);
+        },
+        |r| r.position_derivatives[0].x = f64::NAN,
+    ];
+    for mutate in mutations {
+        let mut bad = good;
+        mutate(&mut bad);
+        assert!(!bad.is_finite(), "{bad:?}");
+    }
+}

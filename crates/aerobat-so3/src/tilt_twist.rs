@@ -203,7 +203,8 @@ impl TiltTwist {
     }
 
     /// The tilt angle α = arccos D_zᶻ ∈ [0, π), computed as atan2(√(x² + y²), z), which is
-    /// accurate near 0 and near π where arccos is not.
+    /// accurate near 0 and near π where arccos is not (D_z is a unit vector, so x² + y² cannot
+    /// overflow and `hypot` is not needed).
     ///
     /// # Example
     /// ```
@@ -217,7 +218,8 @@ impl TiltTwist {
     #[must_use]
     #[inline]
     pub fn tilt_angle(&self) -> f64 {
-        f64::atan2(self.d_z.x.hypot(self.d_z.y), self.d_z.z)
+        let (x, y) = (self.d_z.x, self.d_z.y);
+        f64::atan2((x * x + y * y).sqrt(), self.d_z.z)
     }
 
     /// The tilt axis ā_P = (−D_zʸ, D_zˣ, 0)/‖·‖ in reference coordinates, or `None` when there
