@@ -7,7 +7,7 @@ use aerobat_core::{
     ControlError, ControlOutput, Controller, Diagnostics, ReferenceSample, RigidBodyParams,
     RigidBodyState, Singularity, Wrench,
 };
-use nalgebra::{Vector2, Vector3};
+use nalgebra::{Rotation3, Vector2, Vector3};
 
 use crate::gains::QuasiStaticGains;
 use crate::inversion::{AttitudeError, check_finite, invert, torque_for, transport};
@@ -110,32 +110,65 @@ impl QuasiStaticFeedback {
     }
 }
 
-impl Controller for QuasiStaticFeedback {
-    type State = ();
+/// The frame in which the quasi-static error dynamics are written: the moving reference frame
+/// (R_R, ω̄_R) of §4.2, or the world frame (identity, ω = 0) of the inertial-frame baseline
+/// ([`crate::InertialQuasiStatic`]). Everything the law needs about the frame is here, so that the
+/// reference-frame law performs exactly the floating-point operations it did before the frame
+/// became a parameter.
+pub(crate) struct ErrorFrame<'a> {
+    /// World coordinates → frame coordinates (R_Rᵀ, or I).
+    pub frame_from_world: Rotation3<f64>,
+    /// Frame coordinates → world coordinates (R_R, or I).
+    pub world_from_frame: &'a Rotation3<f64>,
+    /// The frame's angular velocity in frame coordinates and its first three derivatives
+    /// (ω̄_R …, or zeros).
+    pub omega: &'a [Vector3<f64>; 4],
+    /// Body coordinates → frame coordinates (D = R_Rᵀ R, or R).
+    pub frame_from_body: &'a Rotation3<f64>,
+    /// The body thrust axis in frame coordinates (D_z, or R_z): its z component divides the
+    /// thrust solve.
+    pub thrust_axis: Vector3<f64>,
+    /// The singular set reported when that z component is within the orthogonal threshold of 0
+    /// (margin: the z component).
+    pub thrust_solve: Singularity,
+}
 
-    fn initial_state(&self, _t: f64, _x: &RigidBodyState, _r: &ReferenceSample) {}
+/// What one quasi-static solve yields besides the wrench, for the diagnostics.
+pub(crate) struct QuasiStaticSolution {
+    /// The commanded thrust and torque.
+    pub wrench: Wrench,
+    /// ξ₁ = f/m, m/s².
+    pub xi1: f64,
+    /// The z component of the body thrust axis in frame coordinates.
+    pub thrust_axis_z: f64,
+    /// The position error in frame coordinates, m.
+    pub position_error_frame: Vector3<f64>,
+    /// The twist error δ of D = R_Rᵀ R, rad.
+    pub twist: f64,
+}
 
-    fn evaluate(
+impl QuasiStaticFeedback {
+    /// Steps 1–5 of the law with the error dynamics written in `frame` (the input is already
+    /// checked finite and `attitude` is D = R_Rᵀ R, used by the torsion feedback).
+    pub(crate) fn solve_in_frame(
         &self,
-        _t: f64,
         x: &RigidBodyState,
-        _z: &(),
         r: &ReferenceSample,
-    ) -> Result<ControlOutput<()>, ControlError> {
-        check_finite(x, &[], r)?;
-        let attitude = AttitudeError::new(x, r, self.thresholds.antipodal())?;
+        attitude: &AttitudeError,
+        frame: &ErrorFrame<'_>,
+    ) -> Result<QuasiStaticSolution, ControlError> {
         let tt = attitude.tilt_twist();
-        let d_z = tt.thrust_axis();
+        let d_z = frame.thrust_axis;
         if !(d_z.z.abs() > self.thresholds.orthogonal()) {
             return Err(ControlError::Singular {
-                singularity: Singularity::OrthogonalThrust,
+                singularity: frame.thrust_solve,
                 margin: d_z.z,
             });
         }
         let inv_dzz = 1.0 / d_z.z;
         let rd = &r.position_derivatives;
-        let omega = &r.omega_derivatives;
-        let reference_from_world = r.world_from_reference.inverse();
+        let omega = frame.omega;
+        let reference_from_world = frame.frame_from_world;
         let along = self.gains.along();
         let lz = along.coefficients();
         let mut jet = [Vector3::zeros(); 5];
@@ -161,7 +194,7 @@ impl Controller for QuasiStaticFeedback {
         jet[2] = Vector3::new(d_z.x * xi1 - a2.x - k2.x, d_z.y * xi1 - a2.y - k2.y, dz2);
         // 3. Its derivative: R_Rᵀr_R⁽³⁾ + d̄⁽³⁾ + K₃ = D(ω × e₃)ξ₁ + D_z ξ₂.
         let w = &x.omega_body;
-        let u = attitude.reference_from_body() * Vector3::new(w.y, -w.x, 0.0);
+        let u = frame.frame_from_body * Vector3::new(w.y, -w.x, 0.0);
         let dz3 = -(lz[1] * jet[2].z + lz[0] * jet[1].z);
         let a3 = reference_from_world * rd[3];
         let k3 = transport::<3>(omega, &jet);
@@ -180,10 +213,10 @@ impl Controller for QuasiStaticFeedback {
             + l[0].component_mul(&lateral(0)));
         let dz4 = -(lz[1] * jet[3].z + lz[0] * jet[2].z);
         jet[4] = Vector3::new(d4_lateral.x, d4_lateral.y, dz4);
-        let snap = rd[4] + r.world_from_reference * transport::<4>(omega, &jet);
+        let snap = rd[4] + frame.world_from_frame * transport::<4>(omega, &jet);
         let delta = tt.twist();
         let delta_ddot = self.gains.twist().command(&[delta, attitude.twist_rate()]);
-        let inv = invert(x, &attitude, &Vector2::new(xi1, xi2), &snap, delta_ddot);
+        let inv = invert(x, attitude, &Vector2::new(xi1, xi2), &snap, delta_ddot);
         // 5.
         let wrench = Wrench::new(
             self.params.mass() * xi1,
@@ -192,16 +225,49 @@ impl Controller for QuasiStaticFeedback {
         if !wrench.is_finite() {
             return Err(ControlError::NonFinite { what: "wrench" });
         }
+        Ok(QuasiStaticSolution {
+            wrench,
+            xi1,
+            thrust_axis_z: d_z.z,
+            position_error_frame: jet[0],
+            twist: delta,
+        })
+    }
+}
+
+impl Controller for QuasiStaticFeedback {
+    type State = ();
+
+    fn initial_state(&self, _t: f64, _x: &RigidBodyState, _r: &ReferenceSample) {}
+
+    fn evaluate(
+        &self,
+        _t: f64,
+        x: &RigidBodyState,
+        _z: &(),
+        r: &ReferenceSample,
+    ) -> Result<ControlOutput<()>, ControlError> {
+        check_finite(x, &[], r)?;
+        let attitude = AttitudeError::new(x, r, self.thresholds.antipodal())?;
+        let frame = ErrorFrame {
+            frame_from_world: r.world_from_reference.inverse(),
+            world_from_frame: &r.world_from_reference,
+            omega: &r.omega_derivatives,
+            frame_from_body: attitude.reference_from_body(),
+            thrust_axis: attitude.tilt_twist().thrust_axis(),
+            thrust_solve: Singularity::OrthogonalThrust,
+        };
+        let s = self.solve_in_frame(x, r, &attitude, &frame)?;
         let diagnostics = Diagnostics {
             tilt_angle: attitude.tilt_angle(),
-            twist_angle: delta,
-            thrust_axis_alignment: d_z.z,
-            free_fall_margin: xi1,
-            singularity_margin: d_z.z,
-            position_error_reference: jet[0],
+            twist_angle: s.twist,
+            thrust_axis_alignment: s.thrust_axis_z,
+            free_fall_margin: s.xi1,
+            singularity_margin: s.thrust_axis_z,
+            position_error_reference: s.position_error_frame,
         };
         Ok(ControlOutput {
-            wrench,
+            wrench: s.wrench,
             state_derivative: (),
             diagnostics,
         })

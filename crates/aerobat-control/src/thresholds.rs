@@ -10,9 +10,12 @@ pub const DEFAULT_FREE_FALL_THRESHOLD: f64 = 1e-3 * STANDARD_GRAVITY;
 /// Default threshold on 1 + D_zᶻ (body thrust axis antipodal to the reference one): 1e-6, a tilt
 /// error within ≈ 1.4e-3 rad of π.
 pub const DEFAULT_ANTIPODAL_THRESHOLD: f64 = 1e-6;
-/// Default threshold on |D_zᶻ| for the quasi-static thrust solve: 1e-6, a tilt error within
-/// 1e-6 rad of π/2.
-pub const DEFAULT_ORTHOGONAL_THRESHOLD: f64 = 1e-6;
+/// Default threshold on |D_zᶻ| for the quasi-static thrust solve: 1e-2, a tilt error within
+/// ≈ 0.57° of π/2. The law's torque grows like a power of 1/D_zᶻ next to the separatrix, so a
+/// smaller threshold lets an RK4 stage jump across it with an enormous torque and the run ends
+/// in a non-finite state instead of this typed error (measured on the loop from d(0) =
+/// (0.3, 0, 0.2): `tests/tests/claims.rs`).
+pub const DEFAULT_ORTHOGONAL_THRESHOLD: f64 = 1e-2;
 
 /// Singularity thresholds of the moving-frame feedbacks. A law fails with
 /// `ControlError::Singular` when
