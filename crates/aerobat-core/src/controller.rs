@@ -114,3 +114,28 @@ pub trait Controller {
         z.retract(&output.state_derivative, h)
     }
 }
+
+/// A shared reference to a controller is a controller (so several simulations can borrow one).
+impl<C: Controller + ?Sized> Controller for &C {
+    type State = C::State;
+    fn initial_state(&self, t: f64, x: &RigidBodyState, r: &ReferenceSample) -> Self::State {
+        (**self).initial_state(t, x, r)
+    }
+    fn evaluate(
+        &self,
+        t: f64,
+        x: &RigidBodyState,
+        z: &Self::State,
+        r: &ReferenceSample,
+    ) -> Result<ControlOutput<Self::State>, ControlError> {
+        (**self).evaluate(t, x, z, r)
+    }
+    fn advance_held(
+        &self,
+        z: &Self::State,
+        output: &ControlOutput<Self::State>,
+        h: f64,
+    ) -> Self::State {
+        (**self).advance_held(z, output, h)
+    }
+}

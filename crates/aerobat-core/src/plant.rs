@@ -46,3 +46,25 @@ pub trait Plant {
     /// What the actuators apply at state `x` for the commanded wrench.
     fn actuation(&self, t: f64, x: &Self::State, wrench_cmd: &Wrench) -> Actuation;
 }
+
+/// A shared reference to a plant is a plant (so several simulations can borrow one).
+impl<P: Plant + ?Sized> Plant for &P {
+    type State = P::State;
+    fn initial_state(&self, rigid_body: &RigidBodyState, wrench_cmd: &Wrench) -> Self::State {
+        (**self).initial_state(rigid_body, wrench_cmd)
+    }
+    fn derivative(
+        &self,
+        t: f64,
+        x: &Self::State,
+        wrench_cmd: &Wrench,
+    ) -> <Self::State as State>::Tangent {
+        (**self).derivative(t, x, wrench_cmd)
+    }
+    fn rigid_body(&self, x: &Self::State) -> RigidBodyState {
+        (**self).rigid_body(x)
+    }
+    fn actuation(&self, t: f64, x: &Self::State, wrench_cmd: &Wrench) -> Actuation {
+        (**self).actuation(t, x, wrench_cmd)
+    }
+}
