@@ -3,7 +3,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
-/// The solution x(t) of the monic linear ODE x⁽ⁿ⁾ + c[n−1] x⁽ⁿ⁻¹⁾ + … + c[0] x = 0 with initial
+/// The solution x(t) of the monic linear ODE x⁽ⁿ⁾ + cₙ₋₁ x⁽ⁿ⁻¹⁾ + … + c₀ x = 0 (`coefficients` = c₀ … cₙ₋₁) with initial
 /// derivatives `initial` = (x, ẋ, …, x⁽ⁿ⁻¹⁾)(0), evaluated at `t` through the exponential of
 /// the companion matrix (scaling and squaring of a degree-20 Taylor series, ≈ 1e-14 relative).
 ///
