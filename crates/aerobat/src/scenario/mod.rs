@@ -1,0 +1,522 @@
+//! Scenarios: what to fly, with which vehicle and controller, and how to simulate it — loaded
+//! from TOML (the schema of `docs/scenario-format.md`, DESIGN.md §5) or from the built-in
+//! scenarios under `crates/aerobat/scenarios/` (embedded in the binary).
+//!
+//! Loading is three steps, each of which fails with a [`ScenarioError`] that names the key
+//! path: TOML syntax, the schema (unknown keys, wrong types; serde with `deny_unknown_fields`),
+//! and the physical validation of every value (finite, positive, consistent). The result is a
+//! [`Scenario`] of plain validated data; [`crate::run::Prepared`] turns it into the plant,
+//! controller and reference objects (which may fail for reasons only planning reveals, e.g. a
+//! reference in free fall — also reported with the key path).
+
+mod builtin;
+mod error;
+pub mod raw;
+mod validate;
+
+use std::path::Path;
+
+use aerobat_plant::VehicleSpec;
+use nalgebra::{Matrix3, Vector3};
+
+pub use builtin::{BUILTIN, Builtin, builtin};
+pub use error::ScenarioError;
+
+/// The controller families a scenario can ask for.
+///
+/// `Lee`, `Inertial` and `Euler` are the baselines of the control crate; they are recognized
+/// (so files naming them parse) and reported as not available until they are implemented.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ControllerKind {
+    /// The moving-frame dynamic feedback (§4.1).
+    Dynamic,
+    /// The moving-frame quasi-static feedback (§4.2).
+    QuasiStatic,
+    /// Lee et al.'s geometric SE(3) controller (baseline).
+    Lee,
+    /// The inertial-frame quasi-static feedback (baseline).
+    Inertial,
+    /// The Euler-angle cascade (baseline).
+    Euler,
+}
+
+impl ControllerKind {
+    /// Every kind, in the order `aerobat compare` runs them.
+    pub const ALL: [ControllerKind; 5] = [
+        Self::Dynamic,
+        Self::QuasiStatic,
+        Self::Lee,
+        Self::Inertial,
+        Self::Euler,
+    ];
+
+    /// The name used in files and on the command line.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat::scenario::ControllerKind;
+    /// assert_eq!(ControllerKind::QuasiStatic.name(), "quasi-static");
+    /// assert_eq!("quasi-static".parse::<ControllerKind>(), Ok(ControllerKind::QuasiStatic));
+    /// ```
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Dynamic => "dynamic",
+            Self::QuasiStatic => "quasi-static",
+            Self::Lee => "lee",
+            Self::Inertial => "inertial",
+            Self::Euler => "euler",
+        }
+    }
+
+    /// One line describing the law.
+    #[must_use]
+    pub fn description(self) -> &'static str {
+        match self {
+            Self::Dynamic => "moving-frame dynamic feedback (Konz & Rudolph §4.1)",
+            Self::QuasiStatic => "moving-frame quasi-static feedback (Konz & Rudolph §4.2)",
+            Self::Lee => "Lee et al. geometric SE(3) tracking (baseline)",
+            Self::Inertial => "inertial-frame quasi-static feedback (baseline)",
+            Self::Euler => "Euler-angle cascade (baseline)",
+        }
+    }
+
+    /// `true` when the control crate implements this kind (wire a new kind in
+    /// [`crate::run`] and here).
+    #[must_use]
+    pub fn is_available(self) -> bool {
+        matches!(self, Self::Dynamic | Self::QuasiStatic)
+    }
+
+    /// The names of every kind, comma-separated.
+    #[must_use]
+    pub fn names() -> String {
+        Self::ALL.map(Self::name).join(", ")
+    }
+}
+
+impl core::fmt::Display for ControllerKind {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl core::str::FromStr for ControllerKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| format!("unknown controller `{s}`; allowed: {}", Self::names()))
+    }
+}
+
+/// A pole of a designed error dynamics, rad/s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PoleSpec {
+    /// A real pole.
+    Real(f64),
+    /// The conjugate pair re ± i·im (counts as two poles).
+    Pair {
+        /// Real part, rad/s.
+        re: f64,
+        /// Imaginary part, rad/s.
+        im: f64,
+    },
+}
+
+impl PoleSpec {
+    /// 1 for a real pole, 2 for a pair.
+    #[must_use]
+    pub fn order(&self) -> usize {
+        match self {
+            Self::Real(_) => 1,
+            Self::Pair { .. } => 2,
+        }
+    }
+}
+
+/// The position trajectory of a scenario (validated parameters).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// Hold a position, m.
+    Hover {
+        /// Position, m.
+        position: Vector3<f64>,
+    },
+    /// A C⁶ rest-to-rest line.
+    Line {
+        /// Start, m.
+        start: Vector3<f64>,
+        /// End, m.
+        end: Vector3<f64>,
+        /// When the move starts, s.
+        start_time: f64,
+        /// How long it takes, s.
+        move_duration: f64,
+    },
+    /// A circle at constant speed.
+    Circle {
+        /// Center, m.
+        center: Vector3<f64>,
+        /// Plane normal (non-zero).
+        normal: Vector3<f64>,
+        /// Radius, m.
+        radius: f64,
+        /// Speed, m/s.
+        speed: f64,
+    },
+    /// A vertical loop in the x–z plane, starting at the bottom moving +x.
+    Loop {
+        /// Center, m.
+        center: Vector3<f64>,
+        /// Radius, m.
+        radius: f64,
+        /// Centripetal acceleration, m/s² (> g: upside down at the top).
+        centripetal_acceleration: f64,
+    },
+    /// A helix about the direction of travel.
+    BarrelRoll {
+        /// A point on the roll axis, m.
+        axis_point: Vector3<f64>,
+        /// Direction of travel (not vertical).
+        direction: Vector3<f64>,
+        /// Roll radius, m.
+        radius: f64,
+        /// Forward speed, m/s.
+        forward_speed: f64,
+        /// Centripetal acceleration of the roll, m/s² (roll rate √(a/ρ)).
+        centripetal_acceleration: f64,
+    },
+    /// The lemniscate of Gerono.
+    FigureEight {
+        /// Center, m.
+        center: Vector3<f64>,
+        /// Half width along x, m.
+        half_width: f64,
+        /// Period, s.
+        period: f64,
+    },
+    /// The paper's curtate cycloid with a climb.
+    Cycloid {
+        /// Rolling radius, m.
+        rolling_radius: f64,
+        /// Tracing radius, m.
+        tracing_radius: f64,
+        /// Period, s.
+        period: f64,
+        /// Climb, m.
+        climb: f64,
+        /// Climb start, s.
+        climb_start: f64,
+        /// Climb duration, s.
+        climb_duration: f64,
+        /// Origin offset, m.
+        origin: Vector3<f64>,
+    },
+    /// Minimum snap through waypoints.
+    Waypoints {
+        /// The waypoints, m.
+        points: Vec<Vector3<f64>>,
+        /// How segment durations are chosen.
+        timing: Timing,
+        /// Closed loop.
+        closed: bool,
+    },
+}
+
+impl Shape {
+    /// The kind name used in files.
+    #[must_use]
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::Hover { .. } => "hover",
+            Self::Line { .. } => "line",
+            Self::Circle { .. } => "circle",
+            Self::Loop { .. } => "loop",
+            Self::BarrelRoll { .. } => "barrel-roll",
+            Self::FigureEight { .. } => "figure-eight",
+            Self::Cycloid { .. } => "cycloid",
+            Self::Waypoints { .. } => "waypoints",
+        }
+    }
+}
+
+/// Segment timing of a minimum-snap trajectory.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Timing {
+    /// From speed and acceleration limits (m/s, m/s²).
+    Limits {
+        /// v_max, m/s.
+        max_speed: f64,
+        /// a_max, m/s².
+        max_acceleration: f64,
+    },
+    /// Explicit durations, s.
+    Durations(Vec<f64>),
+}
+
+/// The trajectory: a shape and an optional slow-down factor.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectorySpec {
+    /// The shape.
+    pub shape: Shape,
+    /// Fly it `slowdown` times slower (None = as planned).
+    pub slowdown: Option<f64>,
+}
+
+/// The heading strategy.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HeadingSpec {
+    /// ē_x along the velocity (the paper's §5).
+    Velocity,
+    /// ē_x along the projection of a fixed world direction.
+    Fixed(Vector3<f64>),
+    /// Parallel transport from an initial world direction.
+    MinimalRotation(Vector3<f64>),
+}
+
+/// The initial error with respect to the reference at t₀.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InitialError {
+    /// d(0) = r(0) − r_R(0), world, m.
+    pub position: Vector3<f64>,
+    /// ḋ(0), world, m/s.
+    pub velocity: Vector3<f64>,
+    /// δ(0), rad.
+    pub delta: f64,
+    /// α(0), rad.
+    pub tilt: f64,
+    /// Tilt axis in reference coordinates (horizontal unit vector).
+    pub tilt_axis: Vector3<f64>,
+    /// Body-rate error, rad/s, body coordinates.
+    pub omega: Vector3<f64>,
+}
+
+impl Default for InitialError {
+    fn default() -> Self {
+        Self {
+            position: Vector3::zeros(),
+            velocity: Vector3::zeros(),
+            delta: 0.0,
+            tilt: 0.0,
+            tilt_axis: Vector3::x(),
+            omega: Vector3::zeros(),
+        }
+    }
+}
+
+/// The controller and its poles. Each law reads its own pole lists, so one file serves every
+/// controller (`aerobat compare`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerSpec {
+    /// The kind to fly with by default.
+    pub kind: ControllerKind,
+    /// Dynamic feedback: poles of (19) on each world axis.
+    pub position_poles: Vec<PoleSpec>,
+    /// Both: poles of the torsion dynamics (17).
+    pub delta_poles: Vec<PoleSpec>,
+    /// Quasi-static: poles of (21a) along ē_z.
+    pub along_poles: Vec<PoleSpec>,
+    /// Quasi-static: poles of (21b) along ē_x, ē_y.
+    pub lateral_poles: Vec<PoleSpec>,
+}
+
+/// The controller's model of the vehicle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelSpec {
+    /// kg.
+    pub mass: f64,
+    /// kg·m².
+    pub inertia: Matrix3<f64>,
+}
+
+/// Wind.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WindSpec {
+    /// None.
+    Calm,
+    /// Constant, m/s.
+    Constant(Vector3<f64>),
+    /// mean + amplitude·sin(ω t + φ).
+    Gust {
+        /// m/s.
+        mean: Vector3<f64>,
+        /// m/s.
+        amplitude: Vector3<f64>,
+        /// rad/s.
+        angular_frequency: f64,
+        /// rad.
+        phase: f64,
+    },
+    /// Dryden turbulence about a mean wind at an altitude.
+    Dryden {
+        /// m/s.
+        mean: Vector3<f64>,
+        /// m.
+        altitude: f64,
+    },
+}
+
+/// Measurement noise standard deviations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NoiseSpec {
+    /// m.
+    pub position_std: f64,
+    /// m/s.
+    pub velocity_std: f64,
+    /// rad.
+    pub attitude_std: f64,
+    /// rad/s.
+    pub omega_std: f64,
+}
+
+/// How the closed loop is simulated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimulationSpec {
+    /// Integration step, s.
+    pub dt: f64,
+    /// Sampled-data period, s (None = continuous-time feedback).
+    pub control_period: Option<f64>,
+    /// RK4 (true) or explicit Euler (false).
+    pub rk4: bool,
+    /// Gravity, world, m/s².
+    pub gravity: Vector3<f64>,
+    /// Command delay in control periods.
+    pub command_delay: usize,
+    /// Keep every n-th row in the trace.
+    pub trace_every: usize,
+    /// Settling threshold, m.
+    pub settling_threshold: f64,
+    /// Seed of noise and turbulence.
+    pub seed: u64,
+    /// Wind.
+    pub wind: WindSpec,
+    /// Measurement noise.
+    pub noise: Option<NoiseSpec>,
+}
+
+/// Monte Carlo perturbations (`aerobat campaign`): relative spreads s perturb a parameter p to
+/// p·(1 + s·u), u uniform in [−1, 1); the plant is perturbed, the controller keeps its model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CampaignSpec {
+    /// Default number of runs.
+    pub runs: usize,
+    /// Default master seed.
+    pub seed: u64,
+    /// Relative spread of the mass.
+    pub mass: f64,
+    /// Relative spread of each principal moment.
+    pub inertia: f64,
+    /// Relative spread of the arm length.
+    pub arm_length: f64,
+    /// Relative spread of the torque coefficient.
+    pub torque_coefficient: f64,
+    /// Ball radius of extra initial position error, m.
+    pub initial_position: f64,
+    /// Ball radius of extra initial velocity error, m/s.
+    pub initial_velocity: f64,
+    /// Half-width of extra initial twist, rad.
+    pub initial_delta: f64,
+    /// Upper bound of extra initial tilt, rad.
+    pub initial_tilt: f64,
+    /// Ball radius of constant wind, m/s.
+    pub wind: f64,
+    /// Final error below which a completed run is a success, m.
+    pub success_error: f64,
+}
+
+/// A validated scenario.
+///
+/// # Example
+/// ```
+/// use aerobat::scenario::Scenario;
+/// let s = Scenario::from_toml_str("[trajectory]\nkind = \"hover\"\nposition = [0, 0, 1]\n")?;
+/// assert_eq!(s.vehicle.mass, 0.8);
+/// assert_eq!(s.simulation.dt, 1e-3);
+/// # Ok::<(), aerobat::scenario::ScenarioError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// Name (used in output paths).
+    pub name: String,
+    /// One line.
+    pub description: String,
+    /// Simulated duration, s (None = the trajectory's planned span).
+    pub duration: Option<f64>,
+    /// The true vehicle.
+    pub vehicle: VehicleSpec,
+    /// Motor lag time constant, s (None = instantaneous rotors).
+    pub motor_time_constant: Option<f64>,
+    /// The trajectory.
+    pub trajectory: TrajectorySpec,
+    /// The heading strategy.
+    pub heading: HeadingSpec,
+    /// The initial error.
+    pub initial_error: InitialError,
+    /// The controller.
+    pub controller: ControllerSpec,
+    /// The controller's model (None = the vehicle's mass and inertia).
+    pub model: Option<ModelSpec>,
+    /// The simulation.
+    pub simulation: SimulationSpec,
+    /// Campaign perturbations.
+    pub campaign: CampaignSpec,
+}
+
+impl Scenario {
+    /// Parses and validates a scenario from TOML text.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat::scenario::{Scenario, ScenarioError};
+    /// let err = Scenario::from_toml_str("[trajectory]\nkind = \"hover\"\n[vehicle]\nmass = -1\n").unwrap_err();
+    /// assert_eq!(err.path(), Some("vehicle.mass"));
+    /// ```
+    pub fn from_toml_str(src: &str) -> Result<Self, ScenarioError> {
+        error::check_syntax(src)?;
+        let file: raw::ScenarioFile =
+            toml::from_str(src).map_err(|e| error::from_toml(src, &e))?;
+        validate::scenario(file)
+    }
+
+    /// Reads and validates a scenario file; the name defaults to the file stem.
+    pub fn from_path(path: &Path) -> Result<Self, ScenarioError> {
+        let src = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        let mut scenario = Self::from_toml_str(&src)?;
+        if scenario.name == validate::DEFAULT_NAME {
+            if let Some(stem) = path.file_stem().and_then(|s| s.to_str()) {
+                scenario.name = stem.to_string();
+            }
+        }
+        Ok(scenario)
+    }
+
+    /// A built-in scenario by name, or else a `.toml` file at `name_or_path`.
+    ///
+    /// # Example
+    /// ```
+    /// let paper = aerobat::scenario::Scenario::resolve("paper")?;
+    /// assert_eq!(paper.name, "paper");
+    /// # Ok::<(), aerobat::scenario::ScenarioError>(())
+    /// ```
+    pub fn resolve(name_or_path: &str) -> Result<Self, ScenarioError> {
+        if let Some(b) = builtin(name_or_path) {
+            return b.scenario();
+        }
+        let path = Path::new(name_or_path);
+        if path.extension().is_some_and(|e| e == "toml") || path.exists() {
+            return Self::from_path(path);
+        }
+        Err(ScenarioError::UnknownScenario {
+            name: name_or_path.to_string(),
+            available: BUILTIN.iter().map(|b| b.name).collect::<Vec<_>>().join(", "),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests;

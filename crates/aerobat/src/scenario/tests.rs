@@ -1,0 +1,124 @@
+//! Unit tests of the scenario loader: every built-in parses, defaults apply, and bad files are
+//! rejected with the key path named (the CLI-level checks live in `crates/aerobat/tests/`).
+
+use super::*;
+
+/// The error for `src`, which must not load.
+fn error_of(src: &str) -> ScenarioError {
+    match Scenario::from_toml_str(src) {
+        Ok(s) => panic!("expected an error, loaded {s:?}"),
+        Err(e) => e,
+    }
+}
+
+const HOVER: &str = "[trajectory]\nkind = \"hover\"\n";
+
+#[test]
+fn every_builtin_loads_with_its_own_name() {
+    assert_eq!(BUILTIN.len(), 7);
+    for b in &BUILTIN {
+        let s = b.scenario().unwrap_or_else(|e| panic!("{}: {e}", b.name));
+        assert_eq!(s.name, b.name);
+        assert!(!s.description.is_empty(), "{} has no description", b.name);
+    }
+}
+
+#[test]
+fn paper_scenario_matches_the_paper() {
+    let s = builtin("paper").expect("paper is built in").scenario().expect("valid");
+    assert_eq!(s.initial_error.position, Vector3::new(1.0, 0.5, 0.0));
+    assert!((s.initial_error.delta - 0.99 * std::f64::consts::PI).abs() < 1e-15);
+    assert_eq!(s.controller.kind, ControllerKind::Dynamic);
+    assert_eq!(s.controller.position_poles, vec![PoleSpec::Real(-1.5); 4]);
+    assert_eq!(s.heading, HeadingSpec::Velocity);
+    assert_eq!(s.duration, Some(15.0));
+}
+
+#[test]
+fn defaults_are_the_reference_vehicle_and_default_poles() {
+    let s = Scenario::from_toml_str(HOVER).expect("minimal file");
+    assert_eq!(s.vehicle, aerobat_plant::VehicleSpec::reference());
+    assert_eq!(s.controller.delta_poles, vec![PoleSpec::Real(-1.5); 2]);
+    assert_eq!(s.simulation.control_period, None);
+    assert_eq!(s.name, "scenario");
+    assert_eq!(s.trajectory.shape, Shape::Hover { position: Vector3::new(0.0, 0.0, 1.0) });
+}
+
+#[test]
+fn conjugate_pairs_and_matrix_inertia_parse() {
+    let s = Scenario::from_toml_str(&format!(
+        "{HOVER}[controller]\nposition_poles = [{{ re = -1, im = 0.5 }}, -2, -3]\n\
+         [vehicle]\ninertia = [[0.005, 0, 0], [0, 0.005, 0], [0, 0, 0.009]]\n"
+    ))
+    .expect("valid");
+    assert_eq!(
+        s.controller.position_poles,
+        vec![PoleSpec::Pair { re: -1.0, im: 0.5 }, PoleSpec::Real(-2.0), PoleSpec::Real(-3.0)]
+    );
+    assert_eq!(s.vehicle.inertia[(2, 2)], 0.009);
+}
+
+/// Each bad file is rejected with the given key path and a message containing `words`.
+#[test]
+fn bad_files_name_the_key() {
+    let cases: &[(&str, &str, &str)] = &[
+        ("[vehicle]\nmas = 1\n", "vehicle.mas", "unknown key"),
+        ("[vehicle]\nmass = \"heavy\"\n", "vehicle.mass", "expected a number, found string"),
+        ("[vehicle]\nmass = -0.8\n", "vehicle.mass", "must be positive"),
+        ("[vehicle]\nmass = nan\n", "vehicle.mass", "finite"),
+        ("[simulation]\ndt = 0\n", "simulation.dt", "must be positive"),
+        ("[simulation]\ndt = 0.001\ncontrol_period = 0.0015\n", "simulation.control_period", "multiple"),
+        ("[vehicle]\ninertia = [0.01, 0.01, 0.03]\n", "vehicle.inertia", "triangle"),
+        ("[vehicle]\ninertia = [0.01, 0.01]\n", "vehicle.inertia", "3x3"),
+        ("[vehicel]\nmass = 1\n", "vehicel", "unknown key"),
+        ("[controller]\nposition_poles = [-1, -1, -1]\n", "controller.position_poles", "needs 4 poles"),
+        ("[controller]\ndelta_poles = [-1, 1]\n", "controller.delta_poles[1]", "negative real part"),
+        ("[controller]\nkind = \"pid\"\n", "controller.kind", "unknown controller"),
+        ("[initial_error]\nposition = [1, 2]\n", "initial_error.position", "3 numbers"),
+        ("[initial_error]\nposition = [1, inf, 0]\n", "initial_error.position[1]", "finite"),
+        ("[heading]\nkind = \"velocity\"\ndirection = [1, 0, 0]\n", "heading.direction", "not used"),
+        ("duration = -1\n", "duration", "positive"),
+        ("[vehicle]\nrotor_force_min = 5\nrotor_force_max = 1\n", "vehicle.rotor_force_max", "greater"),
+    ];
+    for (extra, path, words) in cases {
+        let src = if extra.starts_with("[trajectory]") {
+            extra.to_string()
+        } else {
+            format!("{extra}{HOVER}")
+        };
+        let err = error_of(&src);
+        assert_eq!(err.path(), Some(*path), "{src:?} gave {err}");
+        assert!(err.to_string().contains(words), "{src:?} gave {err}");
+    }
+}
+
+#[test]
+fn trajectory_errors_name_the_key() {
+    let cases: &[(&str, &str, &str)] = &[
+        ("", "trajectory", "missing table"),
+        ("[trajectory]\nradius = 1\n", "trajectory.kind", "missing"),
+        ("[trajectory]\nkind = \"hover\"\nradius = 1\n", "trajectory.radius", "not used by kind"),
+        ("[trajectory]\nkind = \"spiral\"\n", "trajectory.kind", "unknown trajectory kind"),
+        ("[trajectory]\nkind = \"loop\"\nradius = 0\n", "trajectory.radius", "positive"),
+        ("[trajectory]\nkind = \"waypoints\"\npoints = [[0, 0, 1]]\n", "trajectory.points", "at least 2"),
+        ("[trajectory]\nkind = \"waypoints\"\npoints = [[0, 0, 1], [0, \"a\", 1]]\n", "trajectory.points[1][1]", "expected a number"),
+        ("[trajectory]\nkind = \"barrel-roll\"\ndirection = [0, 0, 1]\n", "trajectory.direction", "vertical"),
+    ];
+    for (src, path, words) in cases {
+        let err = error_of(src);
+        assert_eq!(err.path(), Some(*path), "{src:?} gave {err}");
+        assert!(err.to_string().contains(words), "{src:?} gave {err}");
+    }
+}
+
+#[test]
+fn syntax_errors_give_line_and_column() {
+    let err = error_of("[trajectory]\nkind = \n");
+    assert!(matches!(err, ScenarioError::Syntax { line: 2, .. }), "{err}");
+}
+
+#[test]
+fn resolve_rejects_unknown_names_listing_the_builtins() {
+    let err = Scenario::resolve("no-such-scenario").unwrap_err();
+    assert!(err.to_string().contains("paper, loop"), "{err}");
+}
