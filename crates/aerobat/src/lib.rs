@@ -26,3 +26,7 @@ pub use aerobat_sim as sim;
 pub use aerobat_so3 as so3;
 
 pub mod scenario;
+pub mod commands;
+pub mod output;
+pub mod plot;
+pub mod run;

@@ -21,6 +21,7 @@ use nalgebra::{Matrix3, Vector3};
 
 pub use builtin::{BUILTIN, Builtin, builtin};
 pub use error::ScenarioError;
+pub use validate::{DEFAULT_DT, MAX_STEPS};
 
 /// The controller families a scenario can ask for.
 ///

@@ -1,0 +1,675 @@
+//! From a validated [`Scenario`] to a run: [`Prepared::new`] plans the reference, designs the
+//! gains, builds the vehicle and the initial state (every failure a [`ScenarioError`] naming the
+//! key, before anything is written), and [`Prepared::run`] simulates it, streaming rows to any
+//! [`TraceSink`].
+//!
+//! The simulator is generic over plant and controller types; the one place that turns the
+//! run-time choice (controller kind × instantaneous or lagged rotors) into concrete types is
+//! [`Prepared::run_with`]. A new controller kind is one variant of [`Law`] and one match arm.
+//!
+//! Initial state at t₀ (the trajectory's start): r(0) = r_R + d(0), v(0) = ṙ_R + ḋ(0),
+//! R(0) = R_R·D₀ with D₀ = Rot(u, α₀)·Rz(δ₀) (tilt α₀ about the horizontal reference axis u,
+//! twist δ₀ about body z — exactly the tilt–twist factors P·Δ of D), and ω(0) = D₀ᵀ ω̄_R + ω_err,
+//! so that the attitude-rate error ω_D = ω − Dᵀω̄_R is ω_err.
+
+use aerobat_control::{
+    ControlDesignError, DynamicFeedback, DynamicGains, Pole, QuasiStaticFeedback,
+    QuasiStaticGains,
+};
+use aerobat_core::{
+    Controller, Plant, Reference, ReferenceError, RigidBodyParams, RigidBodyState,
+};
+use aerobat_flat::{
+    BarrelRoll, Circle, DynTrajectory, FigureEight, FlatReference, Heading, Hover, Line, MinSnap,
+    PaperCycloid, PositionTrajectory, TimeAllocation, TimeScaled, Waypoint,
+};
+use aerobat_plant::{
+    DrydenParams, MotorLag, Quadrotor, QuadrotorParams, VehicleSpec, Wind,
+};
+use aerobat_sim::{
+    Integrator, NoiseConfig, RunReport, SimConfig, SimError, Simulation, TraceSink,
+};
+use nalgebra::{Rotation3, Unit, Vector3};
+
+use crate::scenario::{
+    ControllerKind, HeadingSpec, PoleSpec, Scenario, ScenarioError, Shape, Timing, WindSpec,
+};
+
+/// Command-line overrides of a scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Overrides {
+    /// Fly with this controller instead of the scenario's.
+    pub controller: Option<ControllerKind>,
+    /// Integration step, s.
+    pub dt: Option<f64>,
+    /// Simulated duration, s.
+    pub duration: Option<f64>,
+}
+
+/// The reference every run of a scenario tracks.
+pub type ScenarioReference = FlatReference<DynTrajectory>;
+
+/// A control law, ready to run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Law {
+    /// The dynamic feedback (§4.1).
+    Dynamic(DynamicFeedback),
+    /// The quasi-static feedback (§4.2).
+    QuasiStatic(QuasiStaticFeedback),
+}
+
+/// The poles a run uses, for the summary (rad/s; a pair is `re ± i·im`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PolesUsed {
+    /// Dynamic: the 4 poles of (19) on every world axis.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub position: Option<Vec<PoleSpec>>,
+    /// Quasi-static: the 2 poles of (21a) along ē_z.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub along: Option<Vec<PoleSpec>>,
+    /// Quasi-static: the 4 poles of (21b) along ē_x and ē_y.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lateral: Option<Vec<PoleSpec>>,
+    /// The 2 poles of the torsion dynamics (17).
+    pub delta: Vec<PoleSpec>,
+}
+
+impl serde::Serialize for PoleSpec {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        match *self {
+            PoleSpec::Real(p) => s.serialize_f64(p),
+            PoleSpec::Pair { re, im } => {
+                let mut st = s.serialize_struct("Pair", 2)?;
+                st.serialize_field("re", &re)?;
+                st.serialize_field("im", &im)?;
+                st.end()
+            }
+        }
+    }
+}
+
+/// One run's perturbation of the nominal scenario (Monte Carlo campaigns).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Perturbation {
+    /// Factor on the vehicle mass.
+    pub mass_scale: f64,
+    /// Factor on the inertia matrix.
+    pub inertia_scale: f64,
+    /// Factor on the arm length.
+    pub arm_length_scale: f64,
+    /// Factor on the torque coefficient.
+    pub torque_coefficient_scale: f64,
+    /// Added to d(0), m.
+    pub position: Vector3<f64>,
+    /// Added to ḋ(0), m/s.
+    pub velocity: Vector3<f64>,
+    /// Added to δ(0), rad.
+    pub delta: f64,
+    /// Extra tilt, rad.
+    pub tilt: f64,
+    /// Direction angle of the extra tilt's horizontal axis, rad.
+    pub tilt_azimuth: f64,
+    /// Constant wind, world, m/s (acts through the vehicle's drag).
+    pub wind: Vector3<f64>,
+}
+
+impl Default for Perturbation {
+    /// No perturbation.
+    fn default() -> Self {
+        Self {
+            mass_scale: 1.0,
+            inertia_scale: 1.0,
+            arm_length_scale: 1.0,
+            torque_coefficient_scale: 1.0,
+            position: Vector3::zeros(),
+            velocity: Vector3::zeros(),
+            delta: 0.0,
+            tilt: 0.0,
+            tilt_azimuth: 0.0,
+            wind: Vector3::zeros(),
+        }
+    }
+}
+
+/// A scenario planned and ready to run.
+pub struct Prepared {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The controller kind flown.
+    pub controller: ControllerKind,
+    /// The law with its gains and model.
+    pub law: Law,
+    /// The poles used.
+    pub poles: PolesUsed,
+    /// The reference.
+    pub reference: ScenarioReference,
+    /// The initial rigid-body state.
+    pub initial_state: RigidBodyState,
+    /// The validated simulation settings.
+    pub config: SimConfig,
+    /// Motor lag, if any.
+    pub motor_lag: Option<MotorLag>,
+    /// The wind of the scenario.
+    pub wind: Wind,
+}
+
+impl core::fmt::Debug for Prepared {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Prepared")
+            .field("scenario", &self.scenario)
+            .field("controller", &self.controller)
+            .field("law", &self.law)
+            .field("initial_state", &self.initial_state)
+            .field("config", &self.config)
+            .finish_non_exhaustive()
+    }
+}
+
+fn invalid(path: &str, reason: impl core::fmt::Display) -> ScenarioError {
+    ScenarioError::invalid(path, reason.to_string())
+}
+
+fn pole(p: &PoleSpec) -> Pole {
+    match *p {
+        PoleSpec::Real(re) => Pole::Real(re),
+        PoleSpec::Pair { re, im } => Pole::ConjugatePair { re, im },
+    }
+}
+
+fn poles(list: &[PoleSpec]) -> Vec<Pole> {
+    list.iter().map(pole).collect()
+}
+
+/// Maps a gain-design error to the pole list it came from (`default` when it names none).
+fn design_error(default: &str, err: &ControlDesignError) -> ScenarioError {
+    let path = match err {
+        ControlDesignError::WrongPoleCount { subsystem, .. } => {
+            if subsystem.contains("twist") {
+                "controller.delta_poles"
+            } else if subsystem.contains("lateral") {
+                "controller.lateral_poles"
+            } else if subsystem.contains("along") {
+                "controller.along_poles"
+            } else {
+                "controller.position_poles"
+            }
+        }
+        _ => default,
+    };
+    invalid(path, err)
+}
+
+/// The position trajectory of a shape.
+fn trajectory(shape: &Shape, slowdown: Option<f64>) -> Result<DynTrajectory, ScenarioError> {
+    let p = "trajectory";
+    let plan = |e: aerobat_flat::PlanError| invalid(p, e);
+    let inner: DynTrajectory = match shape {
+        Shape::Hover { position } => Box::new(Hover::new(*position)),
+        Shape::Line {
+            start,
+            end,
+            start_time,
+            move_duration,
+        } => Box::new(Line::new(*start, *end, *start_time, *move_duration).map_err(plan)?),
+        Shape::Circle {
+            center,
+            normal,
+            radius,
+            speed,
+        } => Box::new(Circle::new(*center, *normal, *radius, *speed).map_err(plan)?),
+        Shape::Loop {
+            center,
+            radius,
+            centripetal_acceleration,
+        } => Box::new(
+            Circle::vertical_loop(*center, *radius, *centripetal_acceleration).map_err(plan)?,
+        ),
+        Shape::BarrelRoll {
+            axis_point,
+            direction,
+            radius,
+            forward_speed,
+            centripetal_acceleration,
+        } => Box::new(
+            BarrelRoll::new(
+                *axis_point,
+                *direction,
+                *radius,
+                *forward_speed,
+                (centripetal_acceleration / radius).sqrt(),
+            )
+            .map_err(plan)?,
+        ),
+        Shape::FigureEight {
+            center,
+            half_width,
+            period,
+        } => Box::new(FigureEight::new(*center, *half_width, *period).map_err(plan)?),
+        Shape::Cycloid {
+            rolling_radius,
+            tracing_radius,
+            period,
+            climb,
+            climb_start,
+            climb_duration,
+            origin,
+        } => Box::new(
+            PaperCycloid::new(
+                *rolling_radius,
+                *tracing_radius,
+                *period,
+                *climb,
+                *climb_start,
+                *climb_duration,
+            )
+            .map_err(plan)?
+            .with_origin(*origin),
+        ),
+        Shape::Waypoints {
+            points,
+            timing,
+            closed,
+        } => {
+            let waypoints = points.iter().map(|w| Waypoint::new(*w)).collect();
+            let allocation = match timing {
+                Timing::Limits {
+                    max_speed,
+                    max_acceleration,
+                } => TimeAllocation::Limits {
+                    max_speed: *max_speed,
+                    max_acceleration: *max_acceleration,
+                },
+                Timing::Durations(d) => TimeAllocation::Durations(d.clone()),
+            };
+            let mut problem = MinSnap::new(waypoints, allocation);
+            if *closed {
+                problem = problem.closed();
+            }
+            Box::new(problem.plan().map_err(|e| invalid("trajectory.points", e))?)
+        }
+    };
+    match slowdown {
+        None => Ok(inner),
+        Some(f) => Ok(Box::new(
+            TimeScaled::slowed(inner, f).map_err(|e| invalid("trajectory.slowdown", e))?,
+        )),
+    }
+}
+
+/// Where a reference error points in the scenario file.
+fn reference_error_path(err: &ReferenceError) -> &'static str {
+    match err {
+        ReferenceError::HeadingUndefined { .. } => "heading.kind",
+        _ => "trajectory",
+    }
+}
+
+/// R(0) from R_R(0) and the initial tilt and twist errors.
+fn initial_attitude(
+    world_from_reference: &Rotation3<f64>,
+    tilt_axis_reference: &Vector3<f64>,
+    tilt: f64,
+    delta: f64,
+) -> Rotation3<f64> {
+    let tilt_rotation = Rotation3::from_axis_angle(&Unit::new_normalize(*tilt_axis_reference), tilt);
+    let twist = Rotation3::from_axis_angle(&Vector3::z_axis(), delta);
+    world_from_reference * tilt_rotation * twist
+}
+
+impl Prepared {
+    /// Plans and checks everything a run of `scenario` needs; nothing is run or written.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat::run::{Overrides, Prepared};
+    /// use aerobat::scenario::Scenario;
+    /// let p = Prepared::new(Scenario::resolve("hover")?, Overrides::default())?;
+    /// assert_eq!(p.config.dt, 1e-3);
+    /// assert!((p.initial_state.position_world.x - 1.0).abs() < 1e-15);
+    /// # Ok::<(), aerobat::scenario::ScenarioError>(())
+    /// ```
+    pub fn new(scenario: Scenario, overrides: Overrides) -> Result<Self, ScenarioError> {
+        let controller = overrides.controller.unwrap_or(scenario.controller.kind);
+        if !controller.is_available() {
+            return Err(invalid(
+                "controller.kind",
+                format!(
+                    "\"{controller}\" ({}) is not available yet; available: {}",
+                    controller.description(),
+                    ControllerKind::ALL
+                        .iter()
+                        .filter(|k| k.is_available())
+                        .map(|k| k.name())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ));
+        }
+        let sim = &scenario.simulation;
+        let dt = match overrides.dt {
+            Some(dt) if !(dt.is_finite() && dt > 0.0) => {
+                return Err(invalid("--dt", format!("must be positive, got {dt}")));
+            }
+            Some(dt) => dt,
+            None => sim.dt,
+        };
+        let trajectory = trajectory(&scenario.trajectory.shape, scenario.trajectory.slowdown)?;
+        let (t0, t_span_end) = trajectory.time_span();
+        let duration = match (overrides.duration, scenario.duration) {
+            (Some(d), _) if !(d.is_finite() && d > 0.0) => {
+                return Err(invalid("--duration", format!("must be positive, got {d}")));
+            }
+            (Some(d), _) | (None, Some(d)) => d,
+            (None, None) => {
+                let span = t_span_end - t0;
+                if !(span.is_finite() && span > 0.0) {
+                    return Err(invalid(
+                        "duration",
+                        format!("the trajectory's planned span is {span} s; set duration"),
+                    ));
+                }
+                span
+            }
+        };
+        if duration / dt > crate::scenario::MAX_STEPS {
+            return Err(invalid(
+                "duration",
+                format!(
+                    "{duration} s at dt = {dt} s needs {:.3e} steps; at most {:e} are allowed",
+                    duration / dt,
+                    crate::scenario::MAX_STEPS
+                ),
+            ));
+        }
+        let heading = match scenario.heading {
+            HeadingSpec::Velocity => Heading::Velocity,
+            HeadingSpec::Fixed(direction_world) => Heading::Fixed { direction_world },
+            HeadingSpec::MinimalRotation(initial_direction_world) => Heading::MinimalRotation {
+                initial_direction_world,
+                span: Some((t0, t0 + duration)),
+            },
+        };
+        let reference = FlatReference::new(trajectory, heading, sim.gravity)
+            .map_err(|e| invalid("heading", e))?;
+        Self::scan(&reference, t0, duration, dt)?;
+
+        let model = match &scenario.model {
+            Some(m) => RigidBodyParams::new(m.mass, m.inertia),
+            None => RigidBodyParams::new(scenario.vehicle.mass, scenario.vehicle.inertia),
+        }
+        .map_err(|e| invalid("model", e))?;
+        let c = &scenario.controller;
+        let (law, poles_used) = match controller {
+            ControllerKind::Dynamic => {
+                let gains = DynamicGains::from_poles(&poles(&c.position_poles), &poles(&c.delta_poles))
+                    .map_err(|e| design_error("controller.position_poles", &e))?;
+                (
+                    Law::Dynamic(DynamicFeedback::new(model, gains)),
+                    PolesUsed {
+                        position: Some(c.position_poles.clone()),
+                        along: None,
+                        lateral: None,
+                        delta: c.delta_poles.clone(),
+                    },
+                )
+            }
+            ControllerKind::QuasiStatic => {
+                let gains = QuasiStaticGains::from_poles(
+                    &poles(&c.along_poles),
+                    &poles(&c.lateral_poles),
+                    &poles(&c.delta_poles),
+                )
+                .map_err(|e| design_error("controller", &e))?;
+                (
+                    Law::QuasiStatic(QuasiStaticFeedback::new(model, gains)),
+                    PolesUsed {
+                        position: None,
+                        along: Some(c.along_poles.clone()),
+                        lateral: Some(c.lateral_poles.clone()),
+                        delta: c.delta_poles.clone(),
+                    },
+                )
+            }
+            ControllerKind::Lee | ControllerKind::Inertial | ControllerKind::Euler => {
+                unreachable!("unavailable kinds are rejected above")
+            }
+        };
+
+        let r0 = reference
+            .sample(t0)
+            .map_err(|e| invalid(reference_error_path(&e), e))?;
+        let e = &scenario.initial_error;
+        let world_from_body =
+            initial_attitude(&r0.world_from_reference, &e.tilt_axis, e.tilt, e.delta);
+        let reference_from_body = r0.world_from_reference.inverse() * world_from_body;
+        let initial_state = RigidBodyState {
+            position_world: r0.position() + e.position,
+            velocity_world: r0.velocity() + e.velocity,
+            world_from_body,
+            omega_body: reference_from_body.inverse() * r0.omega_reference() + e.omega,
+        };
+
+        let mut config = SimConfig::new(dt, duration)
+            .with_t0(t0)
+            .with_integrator(if sim.rk4 { Integrator::Rk4 } else { Integrator::Euler })
+            .with_decimation(sim.trace_every)
+            .with_settling_threshold(sim.settling_threshold)
+            .with_command_delay(sim.command_delay);
+        if let Some(period) = sim.control_period {
+            config = config.with_control_period(period);
+        }
+        if let Some(n) = &sim.noise {
+            config = config.with_noise(NoiseConfig::new(
+                n.position_std,
+                n.velocity_std,
+                n.attitude_std,
+                n.omega_std,
+                sim.seed,
+            ));
+        }
+        config.validate().map_err(|e| match e {
+            SimError::InvalidConfig { field, .. } => invalid(&format!("simulation.{field}"), e),
+            other => invalid("simulation", other),
+        })?;
+        let motor_lag = scenario
+            .motor_time_constant
+            .map(|t| MotorLag::new(t).map_err(|e| invalid("vehicle.motor_time_constant", e)))
+            .transpose()?;
+        let wind = wind(&scenario.simulation.wind, sim.seed)?;
+        let prepared = Self {
+            scenario,
+            controller,
+            law,
+            poles: poles_used,
+            reference,
+            initial_state,
+            config,
+            motor_lag,
+            wind,
+        };
+        prepared.plant(&prepared.scenario.vehicle, prepared.wind.clone())?;
+        Ok(prepared)
+    }
+
+    /// Samples the reference over the run so that a planning failure (free fall, undefined
+    /// heading) is reported before anything runs.
+    fn scan(
+        reference: &ScenarioReference,
+        t0: f64,
+        duration: f64,
+        dt: f64,
+    ) -> Result<(), ScenarioError> {
+        let n = ((duration / dt).ceil() as usize).clamp(1, 20_000);
+        for k in 0..=n {
+            let t = t0 + duration * k as f64 / n as f64;
+            reference.sample(t).map_err(|e| {
+                let hint = match e {
+                    ReferenceError::HeadingUndefined { .. } => {
+                        "; the velocity heading needs a non-zero velocity off the thrust axis — use heading.kind = \"fixed\" or \"minimal-rotation\""
+                    }
+                    _ => "",
+                };
+                invalid(reference_error_path(&e), format!("{e}{hint}"))
+            })?;
+        }
+        Ok(())
+    }
+
+    /// The plant for a vehicle spec and wind (validated).
+    fn plant(&self, vehicle: &VehicleSpec, wind: Wind) -> Result<Quadrotor, ScenarioError> {
+        let params = QuadrotorParams::from_spec(vehicle).map_err(|e| invalid("vehicle", e))?;
+        Ok(Quadrotor::new(params)
+            .with_gravity(self.scenario.simulation.gravity)
+            .map_err(|e| invalid("simulation.gravity", e))?
+            .with_wind(wind))
+    }
+
+    /// The simulated time span (t₀, t₀ + duration), s.
+    #[must_use]
+    pub fn time_span(&self) -> (f64, f64) {
+        (self.config.t0, self.config.t0 + self.config.duration)
+    }
+
+    /// Runs the nominal scenario, streaming rows to `sink`.
+    pub fn run<S: TraceSink + ?Sized>(&self, sink: &mut S) -> RunReport {
+        self.run_perturbed(&Perturbation::default(), sink)
+    }
+
+    /// Runs the scenario with one campaign perturbation (plant parameters, initial error,
+    /// wind; the controller keeps its model). A perturbed vehicle that is not physical (e.g.
+    /// inertia violating the triangle inequality) gives a failed report.
+    pub fn run_perturbed<S: TraceSink + ?Sized>(
+        &self,
+        perturbation: &Perturbation,
+        sink: &mut S,
+    ) -> RunReport {
+        let q = perturbation;
+        let nominal = &self.scenario.vehicle;
+        let vehicle = VehicleSpec {
+            mass: nominal.mass * q.mass_scale,
+            inertia: nominal.inertia * q.inertia_scale,
+            arm_length: nominal.arm_length * q.arm_length_scale,
+            torque_coefficient: nominal.torque_coefficient * q.torque_coefficient_scale,
+            ..*nominal
+        };
+        let wind = if q.wind == Vector3::zeros() {
+            Ok(self.wind.clone())
+        } else {
+            Wind::constant(q.wind)
+        };
+        let plant = match wind
+            .map_err(|e| invalid("campaign.wind", e))
+            .and_then(|w| self.plant(&vehicle, w))
+        {
+            Ok(p) => p,
+            Err(_) => {
+                return self.failed_setup("vehicle", "the perturbed vehicle is not valid");
+            }
+        };
+        let x0 = self.perturbed_state(q);
+        self.run_with(plant, &x0, sink)
+    }
+
+    /// The initial state with a perturbation applied.
+    fn perturbed_state(&self, q: &Perturbation) -> RigidBodyState {
+        let mut x0 = self.initial_state;
+        if *q == Perturbation::default() {
+            return x0;
+        }
+        let t0 = self.config.t0;
+        let Ok(r0) = self.reference.sample(t0) else {
+            return x0;
+        };
+        let e = &self.scenario.initial_error;
+        let extra_tilt = Rotation3::from_axis_angle(
+            &Unit::new_normalize(Vector3::new(q.tilt_azimuth.cos(), q.tilt_azimuth.sin(), 0.0)),
+            q.tilt,
+        );
+        let world_from_body = r0.world_from_reference
+            * extra_tilt
+            * initial_attitude(&Rotation3::identity(), &e.tilt_axis, e.tilt, e.delta + q.delta);
+        let reference_from_body = r0.world_from_reference.inverse() * world_from_body;
+        x0.position_world += q.position;
+        x0.velocity_world += q.velocity;
+        x0.world_from_body = world_from_body;
+        x0.omega_body = reference_from_body.inverse() * r0.omega_reference() + e.omega;
+        x0
+    }
+
+    /// A report for a run that could not be set up.
+    fn failed_setup(&self, field: &'static str, reason: &'static str) -> RunReport {
+        RunReport {
+            result: Err(SimError::InvalidConfig {
+                field,
+                value: f64::NAN,
+                reason,
+            }),
+            t_end: self.config.t0,
+            steps: 0,
+            metrics: None,
+            final_rigid_body: self.initial_state,
+        }
+    }
+
+    /// The single dispatch point from run-time choices to concrete simulator types.
+    fn run_with<S: TraceSink + ?Sized>(
+        &self,
+        plant: Quadrotor,
+        x0: &RigidBodyState,
+        sink: &mut S,
+    ) -> RunReport {
+        match (self.law, self.motor_lag) {
+            (Law::Dynamic(c), None) => self.simulate(plant, c, x0, sink),
+            (Law::Dynamic(c), Some(lag)) => self.simulate(plant.with_motor_lag(lag), c, x0, sink),
+            (Law::QuasiStatic(c), None) => self.simulate(plant, c, x0, sink),
+            (Law::QuasiStatic(c), Some(lag)) => {
+                self.simulate(plant.with_motor_lag(lag), c, x0, sink)
+            }
+        }
+    }
+
+    fn simulate<P: Plant, C: Controller, S: TraceSink + ?Sized>(
+        &self,
+        plant: P,
+        controller: C,
+        x0: &RigidBodyState,
+        sink: &mut S,
+    ) -> RunReport {
+        match Simulation::new(plant, controller, &self.reference, *x0, self.config) {
+            Ok(sim) => sim.run(sink),
+            Err(e) => RunReport {
+                result: Err(e),
+                t_end: self.config.t0,
+                steps: 0,
+                metrics: None,
+                final_rigid_body: *x0,
+            },
+        }
+    }
+}
+
+/// The scenario's wind.
+fn wind(spec: &WindSpec, seed: u64) -> Result<Wind, ScenarioError> {
+    let path = "simulation.wind";
+    match *spec {
+        WindSpec::Calm => Ok(Wind::calm()),
+        WindSpec::Constant(v) => Wind::constant(v).map_err(|e| invalid(path, e)),
+        WindSpec::Gust {
+            mean,
+            amplitude,
+            angular_frequency,
+            phase,
+        } => Wind::gust(mean, amplitude, angular_frequency, phase).map_err(|e| invalid(path, e)),
+        WindSpec::Dryden { mean, altitude } => {
+            Wind::turbulence(&DrydenParams::low_altitude(mean, altitude, seed))
+                .map_err(|e| invalid(path, e))
+        }
+    }
+}
+
+/// A trajectory's planned time span (re-exported for the CLI's messages).
+#[must_use]
+pub fn planned_span(reference: &ScenarioReference) -> (f64, f64) {
+    reference.trajectory().time_span()
+}
