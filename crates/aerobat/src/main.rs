@@ -3,8 +3,8 @@
 //! Carlo campaigns. Argument parsing and printing only — the work is in `aerobat::commands`.
 //!
 //! Exit status: 0 on success, 1 when the scenario, an option or an output is invalid (nothing
-//! half-done is written), 2 when `fly` ran but the flight failed (its trace up to the failure
-//! and its summary are written).
+//! half-done is written), 2 for a command-line usage error (clap), 3 when `fly` ran but the
+//! flight failed (its trace up to the failure and its summary are written).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -140,7 +140,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                     f.cause,
                     flight.dir.join("trace.csv").display()
                 );
-                return Ok(ExitCode::from(2));
+                return Ok(ExitCode::from(3));
             }
             Ok(ExitCode::SUCCESS)
         }

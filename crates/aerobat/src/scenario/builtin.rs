@@ -38,7 +38,7 @@ pub const BUILTIN: [Builtin; 7] = [
     },
     Builtin {
         name: "loop",
-        summary: "vertical loop of radius 1.5 m at 2 g: upside down at the top, d(0) = (0.3, 0, 0.2) m",
+        summary: "vertical loop of radius 1.5 m at 2 g: upside down at the top, d(0) = (1, 0.5, 0) m, δ(0) = 0.99π",
         toml: include_str!("../../scenarios/loop.toml"),
     },
     Builtin {

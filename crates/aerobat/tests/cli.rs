@@ -1,0 +1,203 @@
+//! The CLI's behaviour at its edges: bad scenario files (each message names the field, the exit
+//! status is non-zero and nothing is written), controllers that are not available yet, a flight
+//! that fails (partial trace, failed summary, exit status 2), `list`, `show`, `compare` and
+//! `campaign`.
+
+mod common;
+
+use common::{Trace, aerobat, read_summary, tmp_dir};
+
+const HOVER: &str = "duration = 1.0\n[trajectory]\nkind = \"hover\"\n[heading]\nkind = \"fixed\"\n";
+
+/// Writes `src` to a scenario file, flies it, and checks the failure names `field` and `words`.
+fn rejects(name: &str, src: &str, field: &str, words: &str) {
+    let dir = tmp_dir(&format!("bad-{name}"));
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    let file = dir.join(format!("{name}.toml"));
+    std::fs::write(&file, src).expect("scenario written");
+    let out_dir = dir.join("out");
+    let out = aerobat(&["fly", file.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1), "{name}: {}", out.stderr);
+    assert!(out.stderr.contains(field), "{name}: message does not name {field}: {}", out.stderr);
+    assert!(out.stderr.contains(words), "{name}: message lacks \"{words}\": {}", out.stderr);
+    assert!(!out_dir.exists(), "{name}: output written for a bad scenario");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn typo_in_a_key() {
+    rejects("typo", &format!("{HOVER}[vehicle]\nmas = 0.8\n"), "vehicle.mas", "unknown key");
+}
+
+#[test]
+fn string_where_a_number_belongs() {
+    rejects(
+        "string",
+        &format!("{HOVER}[vehicle]\nmass = \"heavy\"\n"),
+        "vehicle.mass",
+        "expected a number",
+    );
+}
+
+#[test]
+fn negative_mass() {
+    rejects("negative-mass", &format!("{HOVER}[vehicle]\nmass = -0.8\n"), "vehicle.mass", "positive");
+}
+
+#[test]
+fn zero_time_step() {
+    rejects("dt-zero", &format!("{HOVER}[simulation]\ndt = 0\n"), "simulation.dt", "positive");
+}
+
+#[test]
+fn nan_value() {
+    rejects("nan", &format!("{HOVER}[initial_error]\ndelta = nan\n"), "initial_error.delta", "finite");
+}
+
+#[test]
+fn velocity_heading_at_rest_is_rejected_before_running() {
+    rejects(
+        "heading",
+        "[trajectory]\nkind = \"hover\"\n[heading]\nkind = \"velocity\"\n",
+        "heading.kind",
+        "velocity heading is undefined",
+    );
+}
+
+#[test]
+fn bad_command_line_values() {
+    let dir = tmp_dir("bad-cli");
+    let out = aerobat(&["fly", "hover", "--dt=-1", "--out", dir.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stderr.contains("--dt"), "{}", out.stderr);
+    assert!(!dir.exists());
+    let out = aerobat(&["fly", "no-such-scenario"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stderr.contains("not a built-in scenario"), "{}", out.stderr);
+}
+
+/// The baselines are recognized names that are not wired yet: a clear error, nothing written.
+#[test]
+fn baselines_are_not_available_yet() {
+    for kind in ["lee", "inertial", "euler"] {
+        let dir = tmp_dir(&format!("baseline-{kind}"));
+        let out = aerobat(&["fly", "loop", "--controller", kind, "--out", dir.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(1), "{kind}: {}", out.stderr);
+        assert!(out.stderr.contains("not available yet"), "{kind}: {}", out.stderr);
+        assert!(!dir.exists());
+    }
+}
+
+/// The quasi-static law from d(0) = (0.3, 0, 0.2) m on the loop drives D_zz through 0 (its
+/// singular set) at t ≈ 2.66 s: the run stops, the trace up to then is written, the summary says
+/// failed with the instant and the cause, and the exit status is 3.
+#[test]
+fn a_failed_flight_keeps_its_trace() {
+    let dir = tmp_dir("failed-flight");
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    let file = dir.join("loop-qs.toml");
+    let src = aerobat::scenario::builtin("loop")
+        .expect("loop is built in")
+        .toml
+        .replace("position = [1.0, 0.5, 0.0]", "position = [0.3, 0.0, 0.2]")
+        .replace("delta = 3.110176727053895", "delta = 0.0");
+    std::fs::write(&file, src).expect("scenario written");
+    let out_dir = dir.join("out");
+    let out = aerobat(&[
+        "fly",
+        file.to_str().unwrap(),
+        "-c",
+        "quasi-static",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(3), "{}", out.stderr);
+    assert!(out.stderr.contains("failed at t ="), "{}", out.stderr);
+    let s = read_summary(&out_dir);
+    assert_eq!(s["status"], "failed");
+    let t_fail = s["failure"]["stage_t"].as_f64().expect("failure instant");
+    assert!((1.0..10.0).contains(&t_fail), "failed at {t_fail}");
+    assert!(!s["failure"]["cause"].as_str().unwrap_or("").is_empty());
+    let trace = Trace::read(&out_dir.join("trace.csv"));
+    trace.assert_design_header();
+    let last_t = trace.get(trace.rows.len() - 1, "t");
+    assert!(last_t <= t_fail && last_t > t_fail - 0.01, "trace ends at {last_t}, failure at {t_fail}");
+    assert!(out_dir.join("error.svg").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn list_shows_every_builtin_with_one_line() {
+    let out = aerobat(&["list"]);
+    assert!(out.status.success());
+    for b in &aerobat::scenario::BUILTIN {
+        let line = out
+            .stdout
+            .lines()
+            .find(|l| l.trim_start().starts_with(b.name))
+            .unwrap_or_else(|| panic!("{} not listed", b.name));
+        assert!(line.len() > b.name.len() + 10, "no description for {}", b.name);
+    }
+}
+
+#[test]
+fn show_prints_a_file_that_loads() {
+    let out = aerobat(&["show", "waypoints"]);
+    assert!(out.status.success());
+    let s = aerobat::scenario::Scenario::from_toml_str(&out.stdout).expect("shown file loads");
+    assert_eq!(s.name, "waypoints");
+}
+
+#[test]
+fn compare_writes_the_table_and_overlay() {
+    let dir = tmp_dir("compare");
+    let out = aerobat(&[
+        "compare",
+        "heading-flip",
+        "--controllers",
+        "dynamic,quasi-static,euler",
+        "--duration",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", out.stderr);
+    let csv = std::fs::read_to_string(dir.join("compare.csv")).expect("compare.csv");
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 4, "{csv}");
+    assert!(lines[1].starts_with("dynamic,completed"), "{csv}");
+    assert!(lines[2].starts_with("quasi-static,completed"), "{csv}");
+    assert!(lines[3].starts_with("euler,not available"), "{csv}");
+    let md = std::fs::read_to_string(dir.join("compare.md")).expect("compare.md");
+    assert!(md.contains("| dynamic | completed |"), "{md}");
+    assert!(dir.join("compare.svg").exists());
+    assert!(dir.join("dynamic").join("trace.csv").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn campaign_is_reproducible_and_thread_count_independent() {
+    let run = |threads: &str, name: &str| {
+        let dir = tmp_dir(name);
+        let out = aerobat(&[
+            "campaign", "hover", "--runs", "6", "--seed", "3", "--threads", threads,
+            "--duration", "2", "--dt", "0.004", "--out", dir.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", out.stderr);
+        assert!(out.stdout.contains("success"), "{}", out.stdout);
+        let runs = std::fs::read_to_string(dir.join("runs.csv")).expect("runs.csv");
+        let summary: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join("campaign.json")).expect("campaign.json"),
+        )
+        .expect("JSON");
+        std::fs::remove_dir_all(&dir).ok();
+        (runs, summary)
+    };
+    let (one, s1) = run("1", "campaign-1");
+    let (two, s2) = run("2", "campaign-2");
+    assert_eq!(one, two, "runs.csv depends on the thread count");
+    assert_eq!(one.lines().count(), 7);
+    assert_eq!(s1["runs"], 6);
+    assert_eq!(s1["completed"], s2["completed"]);
+    assert!(s1["max_position_error"]["p50"].is_number(), "{s1}");
+}
