@@ -46,7 +46,10 @@ fn plot_info(p: &Prepared, summary: &Summary) -> PlotInfo {
     PlotInfo {
         scenario: p.scenario.name.clone(),
         controller: p.controller.name().to_string(),
-        rotor_limits: (p.scenario.vehicle.rotor_force_min, p.scenario.vehicle.rotor_force_max),
+        rotor_limits: (
+            p.scenario.vehicle.rotor_force_min,
+            p.scenario.vehicle.rotor_force_max,
+        ),
         singularity_margin: output::singularity_margin_definition(p.controller).to_string(),
         failure: summary
             .failure
@@ -81,7 +84,11 @@ fn fly_prepared(
     let mut files = vec![dir.join("trace.csv"), dir.join("summary.json")];
     output::write_json(&dir.join("summary.json"), &summary)?;
     if plots {
-        files.extend(plot::write_run_plots(dir, &rows, &plot_info(prepared, &summary))?);
+        files.extend(plot::write_run_plots(
+            dir,
+            &rows,
+            &plot_info(prepared, &summary),
+        )?);
     }
     Ok((
         Flight {
@@ -145,7 +152,10 @@ pub fn compare(
             Err(e) => return Err(e.into()),
         }
     }
-    let dir = dir.map_or_else(|| output::default_dir(&scenario.name, "compare"), Path::to_path_buf);
+    let dir = dir.map_or_else(
+        || output::default_dir(&scenario.name, "compare"),
+        Path::to_path_buf,
+    );
     output::create_dir(&dir)?;
     let mut traces = Vec::new();
     for p in prepared.iter().flatten() {
@@ -156,7 +166,11 @@ pub fn compare(
     rows.sort_by_key(|(k, _)| kinds.iter().position(|x| x == k));
     let rows: Vec<CompareRow> = rows.into_iter().map(|(_, r)| r).collect();
     let title = format!("{}: controller comparison", scenario.name);
-    let files = vec![dir.join("compare.csv"), dir.join("compare.md"), dir.join("compare.svg")];
+    let files = vec![
+        dir.join("compare.csv"),
+        dir.join("compare.md"),
+        dir.join("compare.svg"),
+    ];
     output::write_compare_csv(&files[0], &rows)?;
     std::fs::write(&files[1], output::compare_markdown(&title, &rows))
         .map_err(|e| OutputError::io(&files[1], e))?;
@@ -416,7 +430,8 @@ pub const RUNS_COLUMNS: [&str; 23] = [
 
 fn write_runs_csv(path: &Path, runs: &[CampaignRun]) -> Result<(), OutputError> {
     let mut w = csv::Writer::from_path(path).map_err(|e| OutputError::io(path, e))?;
-    w.write_record(RUNS_COLUMNS).map_err(|e| OutputError::io(path, e))?;
+    w.write_record(RUNS_COLUMNS)
+        .map_err(|e| OutputError::io(path, e))?;
     for r in runs {
         let q = &r.perturbation;
         let m = r.report.metrics.as_ref();
@@ -424,7 +439,12 @@ fn write_runs_csv(path: &Path, runs: &[CampaignRun]) -> Result<(), OutputError> 
         let e = r.report.error();
         let record = [
             r.index.to_string(),
-            if r.report.is_completed() { "completed" } else { "failed" }.to_string(),
+            if r.report.is_completed() {
+                "completed"
+            } else {
+                "failed"
+            }
+            .to_string(),
             r.success.to_string(),
             f(e.and_then(|e| e.stage_t())),
             e.map_or(String::new(), ToString::to_string),
@@ -447,7 +467,8 @@ fn write_runs_csv(path: &Path, runs: &[CampaignRun]) -> Result<(), OutputError> 
             f(m.map(|m| m.min_singularity_margin)),
             f(m.map(|m| m.saturated_time)),
         ];
-        w.write_record(record).map_err(|e| OutputError::io(path, e))?;
+        w.write_record(record)
+            .map_err(|e| OutputError::io(path, e))?;
     }
     w.flush().map_err(|e| OutputError::io(path, e))
 }
@@ -456,13 +477,18 @@ fn write_runs_csv(path: &Path, runs: &[CampaignRun]) -> Result<(), OutputError> 
 #[must_use]
 pub fn list() -> String {
     let width = BUILTIN.iter().map(|b| b.name.len()).max().unwrap_or(0);
-    let mut s = String::from("built-in scenarios (aerobat fly NAME; aerobat show NAME prints the file):\n");
+    let mut s =
+        String::from("built-in scenarios (aerobat fly NAME; aerobat show NAME prints the file):\n");
     for b in &BUILTIN {
         s.push_str(&format!("  {:<width$}  {}\n", b.name, b.summary));
     }
     s.push_str("\ncontrollers (--controller KIND):\n");
     for k in ControllerKind::ALL {
-        let note = if k.is_available() { "" } else { " [not available yet]" };
+        let note = if k.is_available() {
+            ""
+        } else {
+            " [not available yet]"
+        };
         s.push_str(&format!("  {:<12}  {}{note}\n", k.name(), k.description()));
     }
     s

@@ -25,8 +25,8 @@ pub use aerobat_plant as plant;
 pub use aerobat_sim as sim;
 pub use aerobat_so3 as so3;
 
-pub mod scenario;
 pub mod commands;
 pub mod output;
 pub mod plot;
 pub mod run;
+pub mod scenario;

@@ -132,11 +132,17 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 .iter()
                 .filter_map(|f| f.file_name().map(|n| n.to_string_lossy().into_owned()))
                 .collect();
-            println!("  wrote           {}/{{{}}}", flight.dir.display(), names.join(", "));
+            println!(
+                "  wrote           {}/{{{}}}",
+                flight.dir.display(),
+                names.join(", ")
+            );
             if let Some(f) = &flight.summary.failure {
                 eprintln!(
                     "error: the flight failed at t = {} s: {}; the trace up to that instant is in {}",
-                    f.stage_t.or(f.t).map_or("?".to_string(), |t| format!("{t}")),
+                    f.stage_t
+                        .or(f.t)
+                        .map_or("?".to_string(), |t| format!("{t}")),
                     f.cause,
                     flight.dir.join("trace.csv").display()
                 );
@@ -171,7 +177,10 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             let c = commands::compare(s, &controllers, overrides, run.out.as_deref())
                 .map_err(|e| anyhow::anyhow!("{scenario}: {e}"))?;
             print!("{}", aerobat::output::compare_text(&c.rows));
-            println!("wrote {}/{{compare.csv, compare.md, compare.svg, <controller>/…}}", c.dir.display());
+            println!(
+                "wrote {}/{{compare.csv, compare.md, compare.svg, <controller>/…}}",
+                c.dir.display()
+            );
             Ok(ExitCode::SUCCESS)
         }
         Command::Campaign {
@@ -207,7 +216,10 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             bar.finish_and_clear();
             let (summary, _, dir) = result.map_err(|e| anyhow::anyhow!("{scenario}: {e}"))?;
             print!("{}", summary.human());
-            println!("  wrote           {}/{{runs.csv, campaign.json}}", dir.display());
+            println!(
+                "  wrote           {}/{{runs.csv, campaign.json}}",
+                dir.display()
+            );
             Ok(ExitCode::SUCCESS)
         }
     }

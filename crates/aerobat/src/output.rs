@@ -212,7 +212,12 @@ impl Summary {
             dt: prepared.config.dt,
             duration: prepared.config.duration,
             control_period: prepared.config.control_period,
-            status: if report.is_completed() { "completed" } else { "failed" }.to_string(),
+            status: if report.is_completed() {
+                "completed"
+            } else {
+                "failed"
+            }
+            .to_string(),
             failure,
             t_end: report.t_end,
             steps: report.steps,
@@ -377,7 +382,10 @@ impl CompareRow {
             controller: s.controller.clone(),
             status: s.status.clone(),
             failed_at: s.failure.as_ref().and_then(|f| f.stage_t.or(f.t)),
-            cause: s.failure.as_ref().map_or(String::new(), |f| f.cause.clone()),
+            cause: s
+                .failure
+                .as_ref()
+                .map_or(String::new(), |f| f.cause.clone()),
             max_position_error: s.max_position_error,
             rms_position_error: s.rms_position_error,
             final_position_error: s.final_position_error,
@@ -453,7 +461,17 @@ pub fn compare_markdown(title: &str, rows: &[CompareRow]) -> String {
 /// The table as plain aligned text for the terminal.
 #[must_use]
 pub fn compare_text(rows: &[CompareRow]) -> String {
-    let header = ["controller", "status", "failed at", "max err", "RMS err", "final err", "min ff", "min sing", "sat (s)"];
+    let header = [
+        "controller",
+        "status",
+        "failed at",
+        "max err",
+        "RMS err",
+        "final err",
+        "min ff",
+        "min sing",
+        "sat (s)",
+    ];
     let body: Vec<Vec<String>> = rows.iter().map(|r| r.cells()[..9].to_vec()).collect();
     let mut widths: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
     for row in &body {

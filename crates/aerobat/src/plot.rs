@@ -260,7 +260,13 @@ fn component(rows: &[TraceRow], f: impl Fn(&TraceRow) -> f64) -> Vec<(f64, f64)>
 }
 
 /// The file names [`write_run_plots`] writes.
-pub const RUN_PLOTS: [&str; 5] = ["path.svg", "error.svg", "attitude.svg", "rotors.svg", "margins.svg"];
+pub const RUN_PLOTS: [&str; 5] = [
+    "path.svg",
+    "error.svg",
+    "attitude.svg",
+    "rotors.svg",
+    "margins.svg",
+];
 
 /// Writes the five figures of a run into `dir`; returns their paths.
 pub fn write_run_plots(
@@ -276,32 +282,102 @@ pub fn write_run_plots(
     path_figure(&paths[0], &tag, rows)?;
 
     figure(&paths[1], &format!("Position error — {tag}"), 3, |a| {
-        let world = [|r: &TraceRow| r.position_error_world.x, |r: &TraceRow| r.position_error_world.y, |r: &TraceRow| r.position_error_world.z];
+        let world = [
+            |r: &TraceRow| r.position_error_world.x,
+            |r: &TraceRow| r.position_error_world.y,
+            |r: &TraceRow| r.position_error_world.z,
+        ];
         let names = ["d_x", "d_y", "d_z"];
         let d: Vec<Series> = (0..3)
             .map(|i| Series::new(names[i], COLORS[i], component(rows, world[i])))
             .collect();
-        linear_chart(&a[0], "d = r − r_R (world coordinates)", "t (s)", "d (m)", t, &d, marker)?;
-        let refc = [|r: &TraceRow| r.position_error_reference.x, |r: &TraceRow| r.position_error_reference.y, |r: &TraceRow| r.position_error_reference.z];
-        let names = ["d̄_x (along ē_x)", "d̄_y (along ē_y)", "d̄_z (along ē_z, thrust)"];
+        linear_chart(
+            &a[0],
+            "d = r − r_R (world coordinates)",
+            "t (s)",
+            "d (m)",
+            t,
+            &d,
+            marker,
+        )?;
+        let refc = [
+            |r: &TraceRow| r.position_error_reference.x,
+            |r: &TraceRow| r.position_error_reference.y,
+            |r: &TraceRow| r.position_error_reference.z,
+        ];
+        let names = [
+            "d̄_x (along ē_x)",
+            "d̄_y (along ē_y)",
+            "d̄_z (along ē_z, thrust)",
+        ];
         let db: Vec<Series> = (0..3)
             .map(|i| Series::new(names[i], COLORS[i], component(rows, refc[i])))
             .collect();
-        linear_chart(&a[1], "d̄ = R_Rᵀ d (reference coordinates)", "t (s)", "d̄ (m)", t, &db, marker)?;
-        let norm = vec![Series::new("‖d‖", COLORS[3], component(rows, |r| r.position_error_world.norm()))];
-        log_chart(&a[2], "‖d‖ (log scale)", "t (s)", "‖d‖ (m)", t, &norm, 1e-16)
+        linear_chart(
+            &a[1],
+            "d̄ = R_Rᵀ d (reference coordinates)",
+            "t (s)",
+            "d̄ (m)",
+            t,
+            &db,
+            marker,
+        )?;
+        let norm = vec![Series::new(
+            "‖d‖",
+            COLORS[3],
+            component(rows, |r| r.position_error_world.norm()),
+        )];
+        log_chart(
+            &a[2],
+            "‖d‖ (log scale)",
+            "t (s)",
+            "‖d‖ (m)",
+            t,
+            &norm,
+            1e-16,
+        )
     })?;
 
     figure(&paths[2], &format!("Attitude error — {tag}"), 2, |a| {
-        let alpha = vec![Series::new("α (tilt of the thrust axis)", COLORS[0], component(rows, |r| r.tilt_angle))];
-        linear_chart(&a[0], "tilt error α = ∠(ē_z, e_z)", "t (s)", "α (rad)", t, &alpha, marker)?;
-        let delta = vec![Series::new("δ (twist about the thrust axis)", COLORS[2], component(rows, |r| r.twist_angle))];
-        linear_chart(&a[1], "twist error δ of D = P·Δ", "t (s)", "δ (rad)", t, &delta, marker)
+        let alpha = vec![Series::new(
+            "α (tilt of the thrust axis)",
+            COLORS[0],
+            component(rows, |r| r.tilt_angle),
+        )];
+        linear_chart(
+            &a[0],
+            "tilt error α = ∠(ē_z, e_z)",
+            "t (s)",
+            "α (rad)",
+            t,
+            &alpha,
+            marker,
+        )?;
+        let delta = vec![Series::new(
+            "δ (twist about the thrust axis)",
+            COLORS[2],
+            component(rows, |r| r.twist_angle),
+        )];
+        linear_chart(
+            &a[1],
+            "twist error δ of D = P·Δ",
+            "t (s)",
+            "δ (rad)",
+            t,
+            &delta,
+            marker,
+        )
     })?;
 
     figure(&paths[3], &format!("Actuation — {tag}"), 2, |a| {
         let mut f: Vec<Series> = (0..4)
-            .map(|i| Series::new(format!("F{}", i + 1), COLORS[i], component(rows, |r| r.rotor_forces[i])))
+            .map(|i| {
+                Series::new(
+                    format!("F{}", i + 1),
+                    COLORS[i],
+                    component(rows, |r| r.rotor_forces[i]),
+                )
+            })
             .collect();
         let (lo, hi) = info.rotor_limits;
         for (v, name) in [(lo, "F_min"), (hi, "F_max")] {
@@ -309,17 +385,66 @@ pub fn write_run_plots(
                 f.push(Series::new(name, BLACK, vec![(t.0, v), (t.1, v)]).dashed());
             }
         }
-        linear_chart(&a[0], "rotor forces applied (limits dashed)", "t (s)", "F (N)", t, &f, marker)?;
-        let thrust = vec![Series::new("f (commanded)", COLORS[4], component(rows, |r| r.wrench_cmd.thrust))];
-        linear_chart(&a[1], "commanded thrust", "t (s)", "f (N)", t, &thrust, marker)
+        linear_chart(
+            &a[0],
+            "rotor forces applied (limits dashed)",
+            "t (s)",
+            "F (N)",
+            t,
+            &f,
+            marker,
+        )?;
+        let thrust = vec![Series::new(
+            "f (commanded)",
+            COLORS[4],
+            component(rows, |r| r.wrench_cmd.thrust),
+        )];
+        linear_chart(
+            &a[1],
+            "commanded thrust",
+            "t (s)",
+            "f (N)",
+            t,
+            &thrust,
+            marker,
+        )
     })?;
 
-    figure(&paths[4], &format!("Singularity margins — {tag}"), 2, |a| {
-        let ff = vec![Series::new("specific thrust used by the law", COLORS[0], component(rows, |r| r.diagnostics.free_fall_margin))];
-        linear_chart(&a[0], "free-fall margin (0 = free fall)", "t (s)", "margin (m/s²)", t, &ff, marker)?;
-        let sm = vec![Series::new(info.singularity_margin.clone(), COLORS[2], component(rows, |r| r.diagnostics.singularity_margin))];
-        linear_chart(&a[1], "distance to the law's singular set", "t (s)", "margin (1)", t, &sm, marker)
-    })?;
+    figure(
+        &paths[4],
+        &format!("Singularity margins — {tag}"),
+        2,
+        |a| {
+            let ff = vec![Series::new(
+                "specific thrust used by the law",
+                COLORS[0],
+                component(rows, |r| r.diagnostics.free_fall_margin),
+            )];
+            linear_chart(
+                &a[0],
+                "free-fall margin (0 = free fall)",
+                "t (s)",
+                "margin (m/s²)",
+                t,
+                &ff,
+                marker,
+            )?;
+            let sm = vec![Series::new(
+                info.singularity_margin.clone(),
+                COLORS[2],
+                component(rows, |r| r.diagnostics.singularity_margin),
+            )];
+            linear_chart(
+                &a[1],
+                "distance to the law's singular set",
+                "t (s)",
+                "margin (1)",
+                t,
+                &sm,
+                marker,
+            )
+        },
+    )?;
     Ok(paths)
 }
 
@@ -328,15 +453,27 @@ fn path_figure(path: &Path, tag: &str, rows: &[TraceRow]) -> Result<(), OutputEr
     let root = SVGBackend::new(path, (1500, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_err(path, e))?;
     let root = root
-        .titled(&format!("Path against the reference — {tag}"), ("sans-serif", 22))
+        .titled(
+            &format!("Path against the reference — {tag}"),
+            ("sans-serif", 22),
+        )
         .map_err(|e| plot_err(path, e))?;
     let areas = root.split_evenly((1, 3));
-    let planes = [(0usize, 1usize, "top view (x–y)"), (0, 2, "side view (x–z)"), (1, 2, "front view (y–z)")];
+    let planes = [
+        (0usize, 1usize, "top view (x–y)"),
+        (0, 2, "side view (x–z)"),
+        (1, 2, "front view (y–z)"),
+    ];
     let axis = ["x (m)", "y (m)", "z (m)"];
     for (area, (i, j, title)) in areas.iter().zip(planes) {
         let actual: Vec<(f64, f64)> = rows
             .iter()
-            .map(|r| (r.rigid_body.position_world[i], r.rigid_body.position_world[j]))
+            .map(|r| {
+                (
+                    r.rigid_body.position_world[i],
+                    r.rigid_body.position_world[j],
+                )
+            })
             .collect();
         let reference: Vec<(f64, f64)> = rows
             .iter()
@@ -405,7 +542,9 @@ pub fn write_compare_plot(
     let t = runs
         .iter()
         .map(|r| time_range(r.rows))
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, b| {
+            (a.0.min(b.0), a.1.max(b.1))
+        });
     let t = if t.0 < t.1 { t } else { (0.0, 1.0) };
     let per = |f: fn(&TraceRow) -> f64| -> Vec<Series> {
         runs.iter()
@@ -413,9 +552,38 @@ pub fn write_compare_plot(
             .map(|(k, r)| Series::new(r.controller, COLORS[k % COLORS.len()], component(r.rows, f)))
             .collect()
     };
-    figure(path, &format!("Controller comparison — {scenario}"), 3, |a| {
-        log_chart(&a[0], "position error ‖d‖ (log scale)", "t (s)", "‖d‖ (m)", t, &per(|r| r.position_error_world.norm()), 1e-16)?;
-        linear_chart(&a[1], "tilt error α", "t (s)", "α (rad)", t, &per(|r| r.tilt_angle), None)?;
-        linear_chart(&a[2], "singularity margin (dynamic: 1 + D_zz, quasi-static: D_zz)", "t (s)", "margin (1)", t, &per(|r| r.diagnostics.singularity_margin), None)
-    })
+    figure(
+        path,
+        &format!("Controller comparison — {scenario}"),
+        3,
+        |a| {
+            log_chart(
+                &a[0],
+                "position error ‖d‖ (log scale)",
+                "t (s)",
+                "‖d‖ (m)",
+                t,
+                &per(|r| r.position_error_world.norm()),
+                1e-16,
+            )?;
+            linear_chart(
+                &a[1],
+                "tilt error α",
+                "t (s)",
+                "α (rad)",
+                t,
+                &per(|r| r.tilt_angle),
+                None,
+            )?;
+            linear_chart(
+                &a[2],
+                "singularity margin (dynamic: 1 + D_zz, quasi-static: D_zz)",
+                "t (s)",
+                "margin (1)",
+                t,
+                &per(|r| r.diagnostics.singularity_margin),
+                None,
+            )
+        },
+    )
 }

@@ -5,7 +5,7 @@
 //!
 //! The simulator is generic over plant and controller types; the one place that turns the
 //! run-time choice (controller kind × instantaneous or lagged rotors) into concrete types is
-//! [`Prepared::run_with`]. A new controller kind is one variant of [`Law`] and one match arm.
+//! `Prepared::run_with`. A new controller kind is one variant of [`Law`] and one match arm.
 //!
 //! Initial state at t₀ (the trajectory's start): r(0) = r_R + d(0), v(0) = ṙ_R + ḋ(0),
 //! R(0) = R_R·D₀ with D₀ = Rot(u, α₀)·Rz(δ₀) (tilt α₀ about the horizontal reference axis u,
@@ -13,22 +13,15 @@
 //! so that the attitude-rate error ω_D = ω − Dᵀω̄_R is ω_err.
 
 use aerobat_control::{
-    ControlDesignError, DynamicFeedback, DynamicGains, Pole, QuasiStaticFeedback,
-    QuasiStaticGains,
+    ControlDesignError, DynamicFeedback, DynamicGains, Pole, QuasiStaticFeedback, QuasiStaticGains,
 };
-use aerobat_core::{
-    Controller, Plant, Reference, ReferenceError, RigidBodyParams, RigidBodyState,
-};
+use aerobat_core::{Controller, Plant, Reference, ReferenceError, RigidBodyParams, RigidBodyState};
 use aerobat_flat::{
     BarrelRoll, Circle, DynTrajectory, FigureEight, FlatReference, Heading, Hover, Line, MinSnap,
     PaperCycloid, PositionTrajectory, TimeAllocation, TimeScaled, Waypoint,
 };
-use aerobat_plant::{
-    DrydenParams, MotorLag, Quadrotor, QuadrotorParams, VehicleSpec, Wind,
-};
-use aerobat_sim::{
-    Integrator, NoiseConfig, RunReport, SimConfig, SimError, Simulation, TraceSink,
-};
+use aerobat_plant::{DrydenParams, MotorLag, Quadrotor, QuadrotorParams, VehicleSpec, Wind};
+use aerobat_sim::{Integrator, NoiseConfig, RunReport, SimConfig, SimError, Simulation, TraceSink};
 use nalgebra::{Rotation3, Unit, Vector3};
 
 use crate::scenario::{
@@ -286,7 +279,11 @@ fn trajectory(shape: &Shape, slowdown: Option<f64>) -> Result<DynTrajectory, Sce
             if *closed {
                 problem = problem.closed();
             }
-            Box::new(problem.plan().map_err(|e| invalid("trajectory.points", e))?)
+            Box::new(
+                problem
+                    .plan()
+                    .map_err(|e| invalid("trajectory.points", e))?,
+            )
         }
     };
     match slowdown {
@@ -312,7 +309,8 @@ fn initial_attitude(
     tilt: f64,
     delta: f64,
 ) -> Rotation3<f64> {
-    let tilt_rotation = Rotation3::from_axis_angle(&Unit::new_normalize(*tilt_axis_reference), tilt);
+    let tilt_rotation =
+        Rotation3::from_axis_angle(&Unit::new_normalize(*tilt_axis_reference), tilt);
     let twist = Rotation3::from_axis_angle(&Vector3::z_axis(), delta);
     world_from_reference * tilt_rotation * twist
 }
@@ -402,8 +400,9 @@ impl Prepared {
         let c = &scenario.controller;
         let (law, poles_used) = match controller {
             ControllerKind::Dynamic => {
-                let gains = DynamicGains::from_poles(&poles(&c.position_poles), &poles(&c.delta_poles))
-                    .map_err(|e| design_error("controller.position_poles", &e))?;
+                let gains =
+                    DynamicGains::from_poles(&poles(&c.position_poles), &poles(&c.delta_poles))
+                        .map_err(|e| design_error("controller.position_poles", &e))?;
                 (
                     Law::Dynamic(DynamicFeedback::new(model, gains)),
                     PolesUsed {
@@ -452,7 +451,11 @@ impl Prepared {
 
         let mut config = SimConfig::new(dt, duration)
             .with_t0(t0)
-            .with_integrator(if sim.rk4 { Integrator::Rk4 } else { Integrator::Euler })
+            .with_integrator(if sim.rk4 {
+                Integrator::Rk4
+            } else {
+                Integrator::Euler
+            })
             .with_decimation(sim.trace_every)
             .with_settling_threshold(sim.settling_threshold)
             .with_command_delay(sim.command_delay);
@@ -583,12 +586,21 @@ impl Prepared {
         };
         let e = &self.scenario.initial_error;
         let extra_tilt = Rotation3::from_axis_angle(
-            &Unit::new_normalize(Vector3::new(q.tilt_azimuth.cos(), q.tilt_azimuth.sin(), 0.0)),
+            &Unit::new_normalize(Vector3::new(
+                q.tilt_azimuth.cos(),
+                q.tilt_azimuth.sin(),
+                0.0,
+            )),
             q.tilt,
         );
         let world_from_body = r0.world_from_reference
             * extra_tilt
-            * initial_attitude(&Rotation3::identity(), &e.tilt_axis, e.tilt, e.delta + q.delta);
+            * initial_attitude(
+                &Rotation3::identity(),
+                &e.tilt_axis,
+                e.tilt,
+                e.delta + q.delta,
+            );
         let reference_from_body = r0.world_from_reference.inverse() * world_from_body;
         x0.position_world += q.position;
         x0.velocity_world += q.velocity;

@@ -16,17 +16,38 @@ fn rejects(name: &str, src: &str, field: &str, words: &str) {
     let file = dir.join(format!("{name}.toml"));
     std::fs::write(&file, src).expect("scenario written");
     let out_dir = dir.join("out");
-    let out = aerobat(&["fly", file.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
+    let out = aerobat(&[
+        "fly",
+        file.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
     assert_eq!(out.status.code(), Some(1), "{name}: {}", out.stderr);
-    assert!(out.stderr.contains(field), "{name}: message does not name {field}: {}", out.stderr);
-    assert!(out.stderr.contains(words), "{name}: message lacks \"{words}\": {}", out.stderr);
-    assert!(!out_dir.exists(), "{name}: output written for a bad scenario");
+    assert!(
+        out.stderr.contains(field),
+        "{name}: message does not name {field}: {}",
+        out.stderr
+    );
+    assert!(
+        out.stderr.contains(words),
+        "{name}: message lacks \"{words}\": {}",
+        out.stderr
+    );
+    assert!(
+        !out_dir.exists(),
+        "{name}: output written for a bad scenario"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn typo_in_a_key() {
-    rejects("typo", &format!("{HOVER}[vehicle]\nmas = 0.8\n"), "vehicle.mas", "unknown key");
+    rejects(
+        "typo",
+        &format!("{HOVER}[vehicle]\nmas = 0.8\n"),
+        "vehicle.mas",
+        "unknown key",
+    );
 }
 
 #[test]
@@ -41,17 +62,32 @@ fn string_where_a_number_belongs() {
 
 #[test]
 fn negative_mass() {
-    rejects("negative-mass", &format!("{HOVER}[vehicle]\nmass = -0.8\n"), "vehicle.mass", "positive");
+    rejects(
+        "negative-mass",
+        &format!("{HOVER}[vehicle]\nmass = -0.8\n"),
+        "vehicle.mass",
+        "positive",
+    );
 }
 
 #[test]
 fn zero_time_step() {
-    rejects("dt-zero", &format!("{HOVER}[simulation]\ndt = 0\n"), "simulation.dt", "positive");
+    rejects(
+        "dt-zero",
+        &format!("{HOVER}[simulation]\ndt = 0\n"),
+        "simulation.dt",
+        "positive",
+    );
 }
 
 #[test]
 fn nan_value() {
-    rejects("nan", &format!("{HOVER}[initial_error]\ndelta = nan\n"), "initial_error.delta", "finite");
+    rejects(
+        "nan",
+        &format!("{HOVER}[initial_error]\ndelta = nan\n"),
+        "initial_error.delta",
+        "finite",
+    );
 }
 
 #[test]
@@ -73,7 +109,11 @@ fn bad_command_line_values() {
     assert!(!dir.exists());
     let out = aerobat(&["fly", "no-such-scenario"]);
     assert_eq!(out.status.code(), Some(1));
-    assert!(out.stderr.contains("not a built-in scenario"), "{}", out.stderr);
+    assert!(
+        out.stderr.contains("not a built-in scenario"),
+        "{}",
+        out.stderr
+    );
 }
 
 /// The baselines are recognized names that are not wired yet: a clear error, nothing written.
@@ -81,9 +121,20 @@ fn bad_command_line_values() {
 fn baselines_are_not_available_yet() {
     for kind in ["lee", "inertial", "euler"] {
         let dir = tmp_dir(&format!("baseline-{kind}"));
-        let out = aerobat(&["fly", "loop", "--controller", kind, "--out", dir.to_str().unwrap()]);
+        let out = aerobat(&[
+            "fly",
+            "loop",
+            "--controller",
+            kind,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
         assert_eq!(out.status.code(), Some(1), "{kind}: {}", out.stderr);
-        assert!(out.stderr.contains("not available yet"), "{kind}: {}", out.stderr);
+        assert!(
+            out.stderr.contains("not available yet"),
+            "{kind}: {}",
+            out.stderr
+        );
         assert!(!dir.exists());
     }
 }
@@ -121,7 +172,10 @@ fn a_failed_flight_keeps_its_trace() {
     let trace = Trace::read(&out_dir.join("trace.csv"));
     trace.assert_design_header();
     let last_t = trace.get(trace.rows.len() - 1, "t");
-    assert!(last_t <= t_fail && last_t > t_fail - 0.01, "trace ends at {last_t}, failure at {t_fail}");
+    assert!(
+        last_t <= t_fail && last_t > t_fail - 0.01,
+        "trace ends at {last_t}, failure at {t_fail}"
+    );
     assert!(out_dir.join("error.svg").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -136,7 +190,11 @@ fn list_shows_every_builtin_with_one_line() {
             .lines()
             .find(|l| l.trim_start().starts_with(b.name))
             .unwrap_or_else(|| panic!("{} not listed", b.name));
-        assert!(line.len() > b.name.len() + 10, "no description for {}", b.name);
+        assert!(
+            line.len() > b.name.len() + 10,
+            "no description for {}",
+            b.name
+        );
     }
 }
 
@@ -180,8 +238,20 @@ fn campaign_is_reproducible_and_thread_count_independent() {
     let run = |threads: &str, name: &str| {
         let dir = tmp_dir(name);
         let out = aerobat(&[
-            "campaign", "hover", "--runs", "6", "--seed", "3", "--threads", threads,
-            "--duration", "2", "--dt", "0.004", "--out", dir.to_str().unwrap(),
+            "campaign",
+            "hover",
+            "--runs",
+            "6",
+            "--seed",
+            "3",
+            "--threads",
+            threads,
+            "--duration",
+            "2",
+            "--dt",
+            "0.004",
+            "--out",
+            dir.to_str().unwrap(),
         ]);
         assert!(out.status.success(), "{}", out.stderr);
         assert!(out.stdout.contains("success"), "{}", out.stdout);

@@ -37,9 +37,28 @@ fn p2(t: f64) -> f64 {
 /// Flies `scenario` with `controller` and checks the claims; `final_error` bounds ‖d(T)‖.
 fn check(scenario: &str, controller: &str, final_error: f64) {
     let dir = tmp_dir(&format!("e2e-{scenario}-{controller}"));
-    let out = aerobat(&["fly", scenario, "--controller", controller, "--out", dir.to_str().unwrap()]);
-    assert!(out.status.success(), "{scenario}/{controller}: {}", out.stderr);
-    for f in ["trace.csv", "summary.json", "path.svg", "error.svg", "attitude.svg", "rotors.svg", "margins.svg"] {
+    let out = aerobat(&[
+        "fly",
+        scenario,
+        "--controller",
+        controller,
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{scenario}/{controller}: {}",
+        out.stderr
+    );
+    for f in [
+        "trace.csv",
+        "summary.json",
+        "path.svg",
+        "error.svg",
+        "attitude.svg",
+        "rotors.svg",
+        "margins.svg",
+    ] {
         let path = dir.join(f);
         let len = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
         assert!(len > 100, "{scenario}/{controller}: {f} missing or empty");
@@ -71,16 +90,28 @@ fn check(scenario: &str, controller: &str, final_error: f64) {
             }
         }
     }
-    assert!(worst_delta < 1e-7, "{scenario}/{controller}: δ departs from (17) by {worst_delta:e} rad");
-    assert!(worst_d < 1e-7, "{scenario}/{controller}: d departs from (19) by {worst_d:e} m");
-    assert!(worst_dbar < 1e-7, "{scenario}/{controller}: d̄ departs from (21) by {worst_dbar:e} m");
+    assert!(
+        worst_delta < 1e-7,
+        "{scenario}/{controller}: δ departs from (17) by {worst_delta:e} rad"
+    );
+    assert!(
+        worst_d < 1e-7,
+        "{scenario}/{controller}: d departs from (19) by {worst_d:e} m"
+    );
+    assert!(
+        worst_dbar < 1e-7,
+        "{scenario}/{controller}: d̄ departs from (21) by {worst_dbar:e} m"
+    );
 
     let last = rows - 1;
     let final_d = (0..3)
         .map(|i| trace.get(last, ["dx", "dy", "dz"][i]).powi(2))
         .sum::<f64>()
         .sqrt();
-    assert!(final_d < final_error, "{scenario}/{controller}: final error {final_d:e} m");
+    assert!(
+        final_d < final_error,
+        "{scenario}/{controller}: final error {final_d:e} m"
+    );
 
     let s = read_summary(&dir);
     assert_eq!(s["scenario"], scenario);
@@ -88,20 +119,41 @@ fn check(scenario: &str, controller: &str, final_error: f64) {
     assert_eq!(s["status"], "completed");
     assert!(s["failure"].is_null());
     for field in [
-        "max_position_error", "rms_position_error", "final_position_error", "min_free_fall_margin",
-        "min_singularity_margin", "saturated_time", "wall_time_s", "dt", "duration", "steps",
+        "max_position_error",
+        "rms_position_error",
+        "final_position_error",
+        "min_free_fall_margin",
+        "min_singularity_margin",
+        "saturated_time",
+        "wall_time_s",
+        "dt",
+        "duration",
+        "steps",
     ] {
-        assert!(s[field].is_number(), "{scenario}/{controller}: summary.{field} = {}", s[field]);
+        assert!(
+            s[field].is_number(),
+            "{scenario}/{controller}: summary.{field} = {}",
+            s[field]
+        );
     }
     let summary_final = s["final_position_error"].as_f64().unwrap();
-    assert!((summary_final - final_d).abs() <= 1e-12 + 1e-9 * final_d, "summary and trace disagree");
+    assert!(
+        (summary_final - final_d).abs() <= 1e-12 + 1e-9 * final_d,
+        "summary and trace disagree"
+    );
     let poles = &s["poles"];
     assert_eq!(poles["delta"], serde_json::json!([-1.5, -1.5]));
     if controller == "dynamic" {
-        assert_eq!(poles["position"], serde_json::json!([-1.5, -1.5, -1.5, -1.5]));
+        assert_eq!(
+            poles["position"],
+            serde_json::json!([-1.5, -1.5, -1.5, -1.5])
+        );
     } else {
         assert_eq!(poles["along"], serde_json::json!([-1.5, -1.5]));
-        assert_eq!(poles["lateral"], serde_json::json!([-1.5, -1.5, -1.5, -1.5]));
+        assert_eq!(
+            poles["lateral"],
+            serde_json::json!([-1.5, -1.5, -1.5, -1.5])
+        );
     }
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -160,7 +212,15 @@ fn every_builtin_is_tested() {
     let names: Vec<&str> = aerobat::scenario::BUILTIN.iter().map(|b| b.name).collect();
     assert_eq!(
         names,
-        ["paper", "loop", "barrel-roll", "figure-eight", "waypoints", "heading-flip", "hover"]
+        [
+            "paper",
+            "loop",
+            "barrel-roll",
+            "figure-eight",
+            "waypoints",
+            "heading-flip",
+            "hover"
+        ]
     );
 }
 
@@ -168,7 +228,14 @@ fn every_builtin_is_tested() {
 #[test]
 fn fly_defaults_to_the_paper_scenario() {
     let dir = tmp_dir("e2e-default");
-    let out = aerobat(&["fly", "--no-plots", "--duration", "1", "--out", dir.to_str().unwrap()]);
+    let out = aerobat(&[
+        "fly",
+        "--no-plots",
+        "--duration",
+        "1",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
     assert!(out.status.success(), "{}", out.stderr);
     let s = read_summary(&dir);
     assert_eq!(s["scenario"], "paper");

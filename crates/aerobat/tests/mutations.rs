@@ -83,15 +83,47 @@ fn replacement_for(old: Option<&Value>, rng: &mut SplitMix) -> Value {
 }
 
 const NUMBERS: [f64; 18] = [
-    0.0, -0.0, -1.0, 1.0, 1e300, -1e300, 1e-300, -1e-300, f64::NAN, f64::INFINITY,
-    f64::NEG_INFINITY, 1e-9, 1e9, 3.0, 0.5, -1.5, std::f64::consts::PI, 1e15,
+    0.0,
+    -0.0,
+    -1.0,
+    1.0,
+    1e300,
+    -1e300,
+    1e-300,
+    -1e-300,
+    f64::NAN,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    1e-9,
+    1e9,
+    3.0,
+    0.5,
+    -1.5,
+    std::f64::consts::PI,
+    1e15,
 ];
 
 /// Extreme and non-finite numbers, other types, and odd shapes.
 fn replacement(rng: &mut SplitMix) -> Value {
     let numbers = [
-        0.0, -0.0, -1.0, 1.0, 1e300, -1e300, 1e-300, -1e-300, f64::NAN, f64::INFINITY,
-        f64::NEG_INFINITY, 1e-9, 1e9, 3.0, 0.5, -1.5, std::f64::consts::PI, 1e15,
+        0.0,
+        -0.0,
+        -1.0,
+        1.0,
+        1e300,
+        -1e300,
+        1e-300,
+        -1e-300,
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        1e-9,
+        1e9,
+        3.0,
+        0.5,
+        -1.5,
+        std::f64::consts::PI,
+        1e15,
     ];
     match rng.below(10) {
         0..=3 => Value::Float(numbers[rng.below(numbers.len())]),
@@ -99,7 +131,9 @@ fn replacement(rng: &mut SplitMix) -> Value {
         5 => Value::String(["", "x", "dynamic", "hover", "fixed", "nan"][rng.below(6)].to_string()),
         6 => Value::Boolean(rng.below(2) == 0),
         7 => Value::Array(
-            (0..rng.below(5)).map(|_| Value::Float(numbers[rng.below(numbers.len())])).collect(),
+            (0..rng.below(5))
+                .map(|_| Value::Float(numbers[rng.below(numbers.len())]))
+                .collect(),
         ),
         8 => Value::Array(vec![Value::Array(vec![Value::Float(1.0); 3]); 3]),
         _ => Value::Table(toml::Table::new()),
@@ -180,7 +214,11 @@ fn exercise(index: usize, seed: u64, tally: &mut Tally) -> Result<(), TestCaseEr
         }
     };
     // Keep the planner's reference scan short; the mutated dt and duration were validated above.
-    let overrides = Overrides { controller: None, dt: Some(0.01), duration: Some(0.2) };
+    let overrides = Overrides {
+        controller: None,
+        dt: Some(0.01),
+        duration: Some(0.2),
+    };
     let prepared = match Prepared::new(scenario, overrides) {
         Ok(p) => p,
         Err(e) => {
@@ -190,7 +228,7 @@ fn exercise(index: usize, seed: u64, tally: &mut Tally) -> Result<(), TestCaseEr
         }
     };
     tally.prepared += 1;
-    if tally.prepared % 25 == 0 {
+    if tally.prepared.is_multiple_of(25) {
         let mut rows = Vec::new();
         let report = prepared.run(&mut rows);
         let summary = Summary::new(&prepared, &report, 0.0);

@@ -42,7 +42,9 @@ pub enum ScenarioError {
         message: String,
     },
     /// The name is neither a built-in scenario nor a `.toml` file.
-    #[error("unknown scenario `{name}`: not a built-in scenario ({available}) and not a .toml file")]
+    #[error(
+        "unknown scenario `{name}`: not a built-in scenario ({available}) and not a .toml file"
+    )]
     UnknownScenario {
         /// The name given.
         name: String,
@@ -75,11 +77,7 @@ fn line_column(src: &str, offset: usize) -> (usize, usize) {
     let offset = offset.min(src.len());
     let before = src.get(..offset).unwrap_or(src);
     let line = before.matches('\n').count() + 1;
-    let column = before
-        .rsplit('\n')
-        .next()
-        .map_or(0, |l| l.chars().count())
-        + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     (line, column)
 }
 
@@ -177,18 +175,17 @@ fn humanize(message: &str) -> String {
     if let Some(rest) = message
         .strip_prefix("invalid type: ")
         .or_else(|| message.strip_prefix("invalid value: "))
+        && let Some((found, expected)) = rest.rsplit_once(", expected ")
     {
-        if let Some((found, expected)) = rest.rsplit_once(", expected ") {
-            return format!("expected {}, found {}", expected_words(expected), found);
-        }
+        return format!("expected {}, found {}", expected_words(expected), found);
     }
-    if let Some(rest) = message.strip_prefix("invalid length ") {
-        if let Some((len, expected)) = rest.split_once(", expected ") {
-            return format!(
-                "expected {}, found {len} element(s)",
-                expected_words(expected)
-            );
-        }
+    if let Some(rest) = message.strip_prefix("invalid length ")
+        && let Some((len, expected)) = rest.split_once(", expected ")
+    {
+        return format!(
+            "expected {}, found {len} element(s)",
+            expected_words(expected)
+        );
     }
     message.to_string()
 }

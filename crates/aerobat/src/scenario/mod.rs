@@ -476,8 +476,7 @@ impl Scenario {
     /// ```
     pub fn from_toml_str(src: &str) -> Result<Self, ScenarioError> {
         error::check_syntax(src)?;
-        let file: raw::ScenarioFile =
-            toml::from_str(src).map_err(|e| error::from_toml(src, &e))?;
+        let file: raw::ScenarioFile = toml::from_str(src).map_err(|e| error::from_toml(src, &e))?;
         validate::scenario(file)
     }
 
@@ -488,10 +487,10 @@ impl Scenario {
             message: e.to_string(),
         })?;
         let mut scenario = Self::from_toml_str(&src)?;
-        if scenario.name == validate::DEFAULT_NAME {
-            if let Some(stem) = path.file_stem().and_then(|s| s.to_str()) {
-                scenario.name = stem.to_string();
-            }
+        if scenario.name == validate::DEFAULT_NAME
+            && let Some(stem) = path.file_stem().and_then(|s| s.to_str())
+        {
+            scenario.name = stem.to_string();
         }
         Ok(scenario)
     }
@@ -514,7 +513,11 @@ impl Scenario {
         }
         Err(ScenarioError::UnknownScenario {
             name: name_or_path.to_string(),
-            available: BUILTIN.iter().map(|b| b.name).collect::<Vec<_>>().join(", "),
+            available: BUILTIN
+                .iter()
+                .map(|b| b.name)
+                .collect::<Vec<_>>()
+                .join(", "),
         })
     }
 }

@@ -1,11 +1,11 @@
 //! The scenario file as written: serde structs mirroring the TOML tables of
 //! `docs/scenario-format.md` one to one, every table with `deny_unknown_fields`, every key
-//! optional (defaults and physical checks are applied afterwards by [`super::validate`]).
+//! optional (defaults and physical checks are applied afterwards by the `validate` module).
 //! Keys that only some kinds use (e.g. `radius` of a circle) live in one flat struct per table;
 //! the validation rejects keys that the chosen kind does not read.
 
-use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::Deserialize;
+use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 
 /// A 3-vector as written: `[x, y, z]`.
 pub type Vec3 = [f64; 3];

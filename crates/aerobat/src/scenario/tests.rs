@@ -25,7 +25,10 @@ fn every_builtin_loads_with_its_own_name() {
 
 #[test]
 fn paper_scenario_matches_the_paper() {
-    let s = builtin("paper").expect("paper is built in").scenario().expect("valid");
+    let s = builtin("paper")
+        .expect("paper is built in")
+        .scenario()
+        .expect("valid");
     assert_eq!(s.initial_error.position, Vector3::new(1.0, 0.5, 0.0));
     assert!((s.initial_error.delta - 0.99 * std::f64::consts::PI).abs() < 1e-15);
     assert_eq!(s.controller.kind, ControllerKind::Dynamic);
@@ -41,7 +44,12 @@ fn defaults_are_the_reference_vehicle_and_default_poles() {
     assert_eq!(s.controller.delta_poles, vec![PoleSpec::Real(-1.5); 2]);
     assert_eq!(s.simulation.control_period, None);
     assert_eq!(s.name, "scenario");
-    assert_eq!(s.trajectory.shape, Shape::Hover { position: Vector3::new(0.0, 0.0, 1.0) });
+    assert_eq!(
+        s.trajectory.shape,
+        Shape::Hover {
+            position: Vector3::new(0.0, 0.0, 1.0)
+        }
+    );
 }
 
 #[test]
@@ -53,7 +61,11 @@ fn conjugate_pairs_and_matrix_inertia_parse() {
     .expect("valid");
     assert_eq!(
         s.controller.position_poles,
-        vec![PoleSpec::Pair { re: -1.0, im: 0.5 }, PoleSpec::Real(-2.0), PoleSpec::Real(-3.0)]
+        vec![
+            PoleSpec::Pair { re: -1.0, im: 0.5 },
+            PoleSpec::Real(-2.0),
+            PoleSpec::Real(-3.0)
+        ]
     );
     assert_eq!(s.vehicle.inertia[(2, 2)], 0.009);
 }
@@ -63,22 +75,74 @@ fn conjugate_pairs_and_matrix_inertia_parse() {
 fn bad_files_name_the_key() {
     let cases: &[(&str, &str, &str)] = &[
         ("[vehicle]\nmas = 1\n", "vehicle.mas", "unknown key"),
-        ("[vehicle]\nmass = \"heavy\"\n", "vehicle.mass", "expected a number, found string"),
-        ("[vehicle]\nmass = -0.8\n", "vehicle.mass", "must be positive"),
+        (
+            "[vehicle]\nmass = \"heavy\"\n",
+            "vehicle.mass",
+            "expected a number, found string",
+        ),
+        (
+            "[vehicle]\nmass = -0.8\n",
+            "vehicle.mass",
+            "must be positive",
+        ),
         ("[vehicle]\nmass = nan\n", "vehicle.mass", "finite"),
-        ("[simulation]\ndt = 0\n", "simulation.dt", "must be positive"),
-        ("[simulation]\ndt = 0.001\ncontrol_period = 0.0015\n", "simulation.control_period", "multiple"),
-        ("[vehicle]\ninertia = [0.01, 0.01, 0.03]\n", "vehicle.inertia", "triangle"),
-        ("[vehicle]\ninertia = [0.01, 0.01]\n", "vehicle.inertia", "3x3"),
+        (
+            "[simulation]\ndt = 0\n",
+            "simulation.dt",
+            "must be positive",
+        ),
+        (
+            "[simulation]\ndt = 0.001\ncontrol_period = 0.0015\n",
+            "simulation.control_period",
+            "multiple",
+        ),
+        (
+            "[vehicle]\ninertia = [0.01, 0.01, 0.03]\n",
+            "vehicle.inertia",
+            "triangle",
+        ),
+        (
+            "[vehicle]\ninertia = [0.01, 0.01]\n",
+            "vehicle.inertia",
+            "3x3",
+        ),
         ("[vehicel]\nmass = 1\n", "vehicel", "unknown key"),
-        ("[controller]\nposition_poles = [-1, -1, -1]\n", "controller.position_poles", "needs 4 poles"),
-        ("[controller]\ndelta_poles = [-1, 1]\n", "controller.delta_poles[1]", "negative real part"),
-        ("[controller]\nkind = \"pid\"\n", "controller.kind", "unknown controller"),
-        ("[initial_error]\nposition = [1, 2]\n", "initial_error.position", "3 numbers"),
-        ("[initial_error]\nposition = [1, inf, 0]\n", "initial_error.position[1]", "finite"),
-        ("[heading]\nkind = \"velocity\"\ndirection = [1, 0, 0]\n", "heading.direction", "not used"),
+        (
+            "[controller]\nposition_poles = [-1, -1, -1]\n",
+            "controller.position_poles",
+            "needs 4 poles",
+        ),
+        (
+            "[controller]\ndelta_poles = [-1, 1]\n",
+            "controller.delta_poles[1]",
+            "negative real part",
+        ),
+        (
+            "[controller]\nkind = \"pid\"\n",
+            "controller.kind",
+            "unknown controller",
+        ),
+        (
+            "[initial_error]\nposition = [1, 2]\n",
+            "initial_error.position",
+            "3 numbers",
+        ),
+        (
+            "[initial_error]\nposition = [1, inf, 0]\n",
+            "initial_error.position[1]",
+            "finite",
+        ),
+        (
+            "[heading]\nkind = \"velocity\"\ndirection = [1, 0, 0]\n",
+            "heading.direction",
+            "not used",
+        ),
         ("duration = -1\n", "duration", "positive"),
-        ("[vehicle]\nrotor_force_min = 5\nrotor_force_max = 1\n", "vehicle.rotor_force_max", "greater"),
+        (
+            "[vehicle]\nrotor_force_min = 5\nrotor_force_max = 1\n",
+            "vehicle.rotor_force_max",
+            "greater",
+        ),
     ];
     for (extra, path, words) in cases {
         let src = if extra.starts_with("[trajectory]") {
@@ -97,12 +161,36 @@ fn trajectory_errors_name_the_key() {
     let cases: &[(&str, &str, &str)] = &[
         ("", "trajectory", "missing table"),
         ("[trajectory]\nradius = 1\n", "trajectory.kind", "missing"),
-        ("[trajectory]\nkind = \"hover\"\nradius = 1\n", "trajectory.radius", "not used by kind"),
-        ("[trajectory]\nkind = \"spiral\"\n", "trajectory.kind", "unknown trajectory kind"),
-        ("[trajectory]\nkind = \"loop\"\nradius = 0\n", "trajectory.radius", "positive"),
-        ("[trajectory]\nkind = \"waypoints\"\npoints = [[0, 0, 1]]\n", "trajectory.points", "at least 2"),
-        ("[trajectory]\nkind = \"waypoints\"\npoints = [[0, 0, 1], [0, \"a\", 1]]\n", "trajectory.points[1][1]", "expected a number"),
-        ("[trajectory]\nkind = \"barrel-roll\"\ndirection = [0, 0, 1]\n", "trajectory.direction", "vertical"),
+        (
+            "[trajectory]\nkind = \"hover\"\nradius = 1\n",
+            "trajectory.radius",
+            "not used by kind",
+        ),
+        (
+            "[trajectory]\nkind = \"spiral\"\n",
+            "trajectory.kind",
+            "unknown trajectory kind",
+        ),
+        (
+            "[trajectory]\nkind = \"loop\"\nradius = 0\n",
+            "trajectory.radius",
+            "positive",
+        ),
+        (
+            "[trajectory]\nkind = \"waypoints\"\npoints = [[0, 0, 1]]\n",
+            "trajectory.points",
+            "at least 2",
+        ),
+        (
+            "[trajectory]\nkind = \"waypoints\"\npoints = [[0, 0, 1], [0, \"a\", 1]]\n",
+            "trajectory.points[1][1]",
+            "expected a number",
+        ),
+        (
+            "[trajectory]\nkind = \"barrel-roll\"\ndirection = [0, 0, 1]\n",
+            "trajectory.direction",
+            "vertical",
+        ),
     ];
     for (src, path, words) in cases {
         let err = error_of(src);
@@ -114,7 +202,10 @@ fn trajectory_errors_name_the_key() {
 #[test]
 fn syntax_errors_give_line_and_column() {
     let err = error_of("[trajectory]\nkind = \n");
-    assert!(matches!(err, ScenarioError::Syntax { line: 2, .. }), "{err}");
+    assert!(
+        matches!(err, ScenarioError::Syntax { line: 2, .. }),
+        "{err}"
+    );
 }
 
 #[test]

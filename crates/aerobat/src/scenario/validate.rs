@@ -8,9 +8,8 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::raw::{self, DragFile, InertiaFile, NumberOrRow, PoleFile, Vec3};
 use super::{
-    CampaignSpec, ControllerKind, ControllerSpec, HeadingSpec, InitialError, ModelSpec,
-    NoiseSpec, PoleSpec, Scenario, ScenarioError, Shape, SimulationSpec, Timing, TrajectorySpec,
-    WindSpec,
+    CampaignSpec, ControllerKind, ControllerSpec, HeadingSpec, InitialError, ModelSpec, NoiseSpec,
+    PoleSpec, Scenario, ScenarioError, Shape, SimulationSpec, Timing, TrajectorySpec, WindSpec,
 };
 
 /// The name of a scenario that does not set one.
@@ -129,17 +128,17 @@ pub(crate) fn scenario(file: raw::ScenarioFile) -> Result<Scenario> {
     let controller = controller(file.controller.unwrap_or_default())?;
     let model = file.model.map(|m| model(m, &vehicle)).transpose()?;
     let simulation = simulation(file.simulation.unwrap_or_default())?;
-    if let Some(d) = duration {
-        if d / simulation.dt > MAX_STEPS {
-            return invalid(
-                "duration",
-                format!(
-                    "needs {:.3e} steps of simulation.dt = {} s; at most {MAX_STEPS:e} are allowed",
-                    d / simulation.dt,
-                    simulation.dt
-                ),
-            );
-        }
+    if let Some(d) = duration
+        && d / simulation.dt > MAX_STEPS
+    {
+        return invalid(
+            "duration",
+            format!(
+                "needs {:.3e} steps of simulation.dt = {} s; at most {MAX_STEPS:e} are allowed",
+                d / simulation.dt,
+                simulation.dt
+            ),
+        );
     }
     let campaign = campaign(file.campaign.unwrap_or_default())?;
     Ok(Scenario {
@@ -166,7 +165,11 @@ fn inertia(path: &str, file: &InertiaFile) -> Result<Matrix3<f64>> {
     }
     let mut m = Matrix3::zeros();
     match entries.as_slice() {
-        [NumberOrRow::Number(a), NumberOrRow::Number(b), NumberOrRow::Number(c)] => {
+        [
+            NumberOrRow::Number(a),
+            NumberOrRow::Number(b),
+            NumberOrRow::Number(c),
+        ] => {
             for (i, v) in [a, b, c].into_iter().enumerate() {
                 m[(i, i)] = finite(&format!("{path}[{i}]"), *v)?;
             }
@@ -179,7 +182,10 @@ fn inertia(path: &str, file: &InertiaFile) -> Result<Matrix3<f64>> {
                 if row.len() != 3 {
                     return invalid(
                         &format!("{path}[{i}]"),
-                        format!("a row of the 3x3 inertia needs 3 numbers, got {}", row.len()),
+                        format!(
+                            "a row of the 3x3 inertia needs 3 numbers, got {}",
+                            row.len()
+                        ),
                     );
                 }
                 for (j, v) in row.iter().enumerate() {
@@ -279,7 +285,10 @@ fn vehicle(file: raw::VehicleFile) -> Result<(VehicleSpec, Option<f64>)> {
             DragFile::PerAxis(v) => {
                 return invalid(
                     &path,
-                    format!("must be one number or [dx, dy, dz] (kg/s), got {} entries", v.len()),
+                    format!(
+                        "must be one number or [dx, dy, dz] (kg/s), got {} entries",
+                        v.len()
+                    ),
                 );
             }
         };
@@ -327,7 +336,10 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
         ("normal", t.normal.is_some()),
         ("radius", t.radius.is_some()),
         ("speed", t.speed.is_some()),
-        ("centripetal_acceleration", t.centripetal_acceleration.is_some()),
+        (
+            "centripetal_acceleration",
+            t.centripetal_acceleration.is_some(),
+        ),
         ("axis_point", t.axis_point.is_some()),
         ("direction", t.direction.is_some()),
         ("forward_speed", t.forward_speed.is_some()),
@@ -345,7 +357,8 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
         ("durations", t.durations.is_some()),
         ("closed", t.closed.is_some()),
     ];
-    let kinds = "hover, line, circle, loop, barrel-roll, figure-eight, cycloid (or paper), waypoints";
+    let kinds =
+        "hover, line, circle, loop, barrel-roll, figure-eight, cycloid (or paper), waypoints";
     let Some(kind) = t.kind.as_deref() else {
         return Err(ScenarioError::Key {
             path: join(p, "kind"),
@@ -364,7 +377,12 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
             }
         }
         "line" => {
-            only(p, kind, &present, &["start", "end", "start_time", "move_duration"])?;
+            only(
+                p,
+                kind,
+                &present,
+                &["start", "end", "start_time", "move_duration"],
+            )?;
             let Some(end) = t.end else {
                 return Err(ScenarioError::Key {
                     path: path("end"),
@@ -388,7 +406,12 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
             }
         }
         "loop" => {
-            only(p, kind, &present, &["center", "radius", "centripetal_acceleration"])?;
+            only(
+                p,
+                kind,
+                &present,
+                &["center", "radius", "centripetal_acceleration"],
+            )?;
             Shape::Loop {
                 center: vec_or("center", t.center, [0.0, 0.0, 2.0])?,
                 radius: pos_or("radius", t.radius, 1.5)?,
@@ -404,17 +427,29 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
                 p,
                 kind,
                 &present,
-                &["axis_point", "direction", "radius", "forward_speed", "centripetal_acceleration"],
+                &[
+                    "axis_point",
+                    "direction",
+                    "radius",
+                    "forward_speed",
+                    "centripetal_acceleration",
+                ],
             )?;
             let direction = direction(&path("direction"), t.direction.unwrap_or([1.0, 0.0, 0.0]))?;
             if direction.z.abs() > (1.0 - 1e-6) * direction.norm() {
-                return invalid(&path("direction"), "must not be vertical (the roll needs an up side)");
+                return invalid(
+                    &path("direction"),
+                    "must not be vertical (the roll needs an up side)",
+                );
             }
             Shape::BarrelRoll {
                 axis_point: vec_or("axis_point", t.axis_point, [0.0, 0.0, 2.0])?,
                 direction,
                 radius: pos_or("radius", t.radius, 1.5)?,
-                forward_speed: non_negative(&path("forward_speed"), t.forward_speed.unwrap_or(3.0))?,
+                forward_speed: non_negative(
+                    &path("forward_speed"),
+                    t.forward_speed.unwrap_or(3.0),
+                )?,
                 centripetal_acceleration: pos_or(
                     "centripetal_acceleration",
                     t.centripetal_acceleration,
@@ -463,7 +498,13 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
                 p,
                 kind,
                 &present,
-                &["points", "max_speed", "max_acceleration", "durations", "closed"],
+                &[
+                    "points",
+                    "max_speed",
+                    "max_acceleration",
+                    "durations",
+                    "closed",
+                ],
             )?;
             let Some(points) = t.points else {
                 return Err(ScenarioError::Key {
@@ -485,7 +526,11 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
             let closed = t.closed.unwrap_or(false);
             let timing = match (t.durations, t.max_speed, t.max_acceleration) {
                 (Some(d), None, None) => {
-                    let segments = if closed { points.len() } else { points.len() - 1 };
+                    let segments = if closed {
+                        points.len()
+                    } else {
+                        points.len() - 1
+                    };
                     if d.len() != segments {
                         return invalid(
                             &path("durations"),
@@ -547,7 +592,10 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
             );
         }
     };
-    let slowdown = t.slowdown.map(|s| positive(&path("slowdown"), s)).transpose()?;
+    let slowdown = t
+        .slowdown
+        .map(|s| positive(&path("slowdown"), s))
+        .transpose()?;
     Ok(TrajectorySpec { shape, slowdown })
 }
 
@@ -595,7 +643,10 @@ fn initial_error(e: raw::InitialErrorFile) -> Result<InitialError> {
     }
     let tilt = finite(&join(p, "tilt"), e.tilt.unwrap_or(0.0))?;
     if !(0.0..=std::f64::consts::PI).contains(&tilt) {
-        return invalid(&join(p, "tilt"), format!("must lie in [0, π] rad, got {tilt}"));
+        return invalid(
+            &join(p, "tilt"),
+            format!("must lie in [0, π] rad, got {tilt}"),
+        );
     }
     Ok(InitialError {
         position: vector(&join(p, "position"), e.position.unwrap_or([0.0; 3]))?,
@@ -636,9 +687,7 @@ fn poles(path: &str, file: Option<Vec<PoleFile>>, order: usize) -> Result<Vec<Po
     if got != order {
         return invalid(
             path,
-            format!(
-                "needs {order} poles (a {{ re, im }} pair counts as two), got {got}"
-            ),
+            format!("needs {order} poles (a {{ re, im }} pair counts as two), got {got}"),
         );
     }
     Ok(out)
@@ -774,7 +823,12 @@ fn wind(w: raw::WindFile) -> Result<WindSpec> {
             Ok(WindSpec::Constant(v("velocity", w.velocity)?))
         }
         "gust" => {
-            only(p, kind, &present, &["velocity", "amplitude", "angular_frequency", "phase"])?;
+            only(
+                p,
+                kind,
+                &present,
+                &["velocity", "amplitude", "angular_frequency", "phase"],
+            )?;
             Ok(WindSpec::Gust {
                 mean: v("velocity", w.velocity)?,
                 amplitude: v("amplitude", w.amplitude)?,
@@ -807,7 +861,9 @@ fn campaign(c: raw::CampaignFile) -> Result<CampaignSpec> {
         if s >= 1.0 {
             return invalid(
                 &path,
-                format!("a relative spread must be below 1 (the parameter must stay positive), got {s}"),
+                format!(
+                    "a relative spread must be below 1 (the parameter must stay positive), got {s}"
+                ),
             );
         }
         Ok(s)
