@@ -102,6 +102,20 @@ fn fly_prepared(
 
 /// `aerobat fly`: runs `scenario` and writes `trace.csv`, `summary.json` and the plots to `dir`
 /// (default `out/<scenario>-<controller>`).
+///
+/// # Example
+/// ```
+/// use aerobat::commands::fly;
+/// use aerobat::run::Overrides;
+/// use aerobat::scenario::Scenario;
+/// let dir = std::env::temp_dir().join("aerobat-doc-fly");
+/// let overrides = Overrides { duration: Some(0.5), ..Overrides::default() };
+/// let flight = fly(Scenario::resolve("hover")?, overrides, Some(&dir), false)?;
+/// assert!(flight.summary.is_completed());
+/// assert!(dir.join("trace.csv").exists() && dir.join("summary.json").exists());
+/// # std::fs::remove_dir_all(&dir).ok();
+/// # Ok::<(), aerobat::commands::CommandError>(())
+/// ```
 pub fn fly(
     scenario: Scenario,
     overrides: Overrides,
@@ -474,6 +488,12 @@ fn write_runs_csv(path: &Path, runs: &[CampaignRun]) -> Result<(), OutputError> 
 }
 
 /// `aerobat list`: one line per built-in scenario and per controller kind.
+///
+/// # Example
+/// ```
+/// let text = aerobat::commands::list();
+/// assert!(text.lines().any(|l| l.trim_start().starts_with("paper")));
+/// ```
 #[must_use]
 pub fn list() -> String {
     let width = BUILTIN.iter().map(|b| b.name.len()).max().unwrap_or(0);

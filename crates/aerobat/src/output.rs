@@ -302,6 +302,12 @@ impl Summary {
 }
 
 /// `v` with 4 significant digits.
+///
+/// # Example
+/// ```
+/// assert_eq!(aerobat::output::short(1.23456), "1.235");
+/// assert_eq!(aerobat::output::short(4.1e-7), "4.100e-7");
+/// ```
 #[must_use]
 pub fn short(v: f64) -> String {
     if v == 0.0 {

@@ -103,8 +103,15 @@ fn linear_chart(
     x_range: (f64, f64),
     series: &[Series],
     marker: Option<f64>,
+    include_zero: bool,
 ) -> Result<(), String> {
-    let y = range(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
+    let zero = include_zero.then_some(0.0);
+    let y = range(
+        series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .chain(zero),
+    );
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", 18))
         .margin(12)
@@ -299,6 +306,7 @@ pub fn write_run_plots(
             t,
             &d,
             marker,
+            false,
         )?;
         let refc = [
             |r: &TraceRow| r.position_error_reference.x,
@@ -321,6 +329,7 @@ pub fn write_run_plots(
             t,
             &db,
             marker,
+            false,
         )?;
         let norm = vec![Series::new(
             "‖d‖",
@@ -352,6 +361,7 @@ pub fn write_run_plots(
             t,
             &alpha,
             marker,
+            false,
         )?;
         let delta = vec![Series::new(
             "δ (twist about the thrust axis)",
@@ -366,6 +376,7 @@ pub fn write_run_plots(
             t,
             &delta,
             marker,
+            false,
         )
     })?;
 
@@ -393,6 +404,7 @@ pub fn write_run_plots(
             t,
             &f,
             marker,
+            true,
         )?;
         let thrust = vec![Series::new(
             "f (commanded)",
@@ -407,6 +419,7 @@ pub fn write_run_plots(
             t,
             &thrust,
             marker,
+            false,
         )
     })?;
 
@@ -428,6 +441,7 @@ pub fn write_run_plots(
                 t,
                 &ff,
                 marker,
+                true,
             )?;
             let sm = vec![Series::new(
                 info.singularity_margin.clone(),
@@ -442,6 +456,7 @@ pub fn write_run_plots(
                 t,
                 &sm,
                 marker,
+                true,
             )
         },
     )?;
@@ -574,6 +589,7 @@ pub fn write_compare_plot(
                 t,
                 &per(|r| r.tilt_angle),
                 None,
+                false,
             )?;
             linear_chart(
                 &a[2],
@@ -583,6 +599,7 @@ pub fn write_compare_plot(
                 t,
                 &per(|r| r.diagnostics.singularity_margin),
                 None,
+                true,
             )
         },
     )

@@ -73,7 +73,7 @@ impl ScenarioError {
 }
 
 /// 1-based line and column of byte `offset` in `src`.
-fn line_column(src: &str, offset: usize) -> (usize, usize) {
+pub(crate) fn line_column(src: &str, offset: usize) -> (usize, usize) {
     let offset = offset.min(src.len());
     let before = src.get(..offset).unwrap_or(src);
     let line = before.matches('\n').count() + 1;
@@ -109,7 +109,7 @@ pub(crate) fn from_toml(src: &str, err: &toml::de::Error) -> ScenarioError {
 }
 
 /// The deepest key path whose key or value span contains `offset`.
-fn locate(src: &str, offset: usize) -> Option<String> {
+pub(crate) fn locate(src: &str, offset: usize) -> Option<String> {
     let root = DeTable::parse(src).ok()?;
     let mut path = Vec::new();
     if !search_table(root.get_ref(), offset, &mut path) {
@@ -160,7 +160,7 @@ fn search_value(value: &DeValue<'_>, offset: usize, path: &mut Vec<String>) -> b
 }
 
 /// Rewrites serde's messages in the words of the scenario format.
-fn humanize(message: &str) -> String {
+pub(crate) fn humanize(message: &str) -> String {
     let message = message.trim();
     if let Some(rest) = message.strip_prefix("unknown field `") {
         if let Some((_, allowed)) = rest.split_once("`, expected ") {
@@ -199,45 +199,5 @@ fn expected_words(expected: &str) -> String {
         "an array of length 3" => "an array of 3 numbers [x, y, z]".to_string(),
         e if e.starts_with("struct ") => "a table".to_string(),
         e => e.to_string(),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn line_and_column_are_one_based() {
-        assert_eq!(line_column("a = 1\nbb = x", 11), (2, 6));
-        assert_eq!(line_column("", 0), (1, 1));
-    }
-
-    #[test]
-    fn locate_finds_nested_keys_and_array_elements() {
-        let src = "name = \"x\"\n[vehicle]\nmass = 1\n[trajectory]\npoints = [[0, 0, 1], [1, \"a\", 0]]\n";
-        let at = |needle: &str| src.find(needle).expect("needle in source");
-        assert_eq!(locate(src, at("mass")).as_deref(), Some("vehicle.mass"));
-        assert_eq!(locate(src, at("1\n[traj")).as_deref(), Some("vehicle.mass"));
-        assert_eq!(
-            locate(src, at("\"a\"")).as_deref(),
-            Some("trajectory.points[1][1]")
-        );
-        assert_eq!(locate(src, at("\"x\"")).as_deref(), Some("name"));
-    }
-
-    #[test]
-    fn humanize_rewrites_serde_messages() {
-        assert_eq!(
-            humanize("invalid type: string \"heavy\", expected f64"),
-            "expected a number, found string \"heavy\""
-        );
-        assert_eq!(
-            humanize("unknown field `mas`, expected one of `mass`, `inertia`"),
-            "unknown key; allowed keys here: mass, inertia"
-        );
-        assert_eq!(
-            humanize("invalid length 2, expected an array of length 3"),
-            "expected an array of 3 numbers [x, y, z], found 2 element(s)"
-        );
     }
 }

@@ -481,6 +481,16 @@ impl Scenario {
     }
 
     /// Reads and validates a scenario file; the name defaults to the file stem.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat::scenario::Scenario;
+    /// let path = std::env::temp_dir().join("aerobat-doc-my-hover.toml");
+    /// std::fs::write(&path, "[trajectory]\nkind = \"hover\"\n").unwrap();
+    /// assert_eq!(Scenario::from_path(&path)?.name, "aerobat-doc-my-hover");
+    /// # std::fs::remove_file(&path).ok();
+    /// # Ok::<(), aerobat::scenario::ScenarioError>(())
+    /// ```
     pub fn from_path(path: &Path) -> Result<Self, ScenarioError> {
         let src = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
             path: path.display().to_string(),

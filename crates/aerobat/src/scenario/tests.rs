@@ -1,7 +1,9 @@
 //! Unit tests of the scenario loader: every built-in parses, defaults apply, and bad files are
 //! rejected with the key path named (the CLI-level checks live in `crates/aerobat/tests/`).
 
+use super::error::{humanize, line_column, locate};
 use super::*;
+use nalgebra::Vector3;
 
 /// The error for `src`, which must not load.
 fn error_of(src: &str) -> ScenarioError {
@@ -212,4 +214,40 @@ fn syntax_errors_give_line_and_column() {
 fn resolve_rejects_unknown_names_listing_the_builtins() {
     let err = Scenario::resolve("no-such-scenario").unwrap_err();
     assert!(err.to_string().contains("paper, loop"), "{err}");
+}
+
+#[test]
+fn line_and_column_are_one_based() {
+    assert_eq!(line_column("a = 1\nbb = x", 11), (2, 6));
+    assert_eq!(line_column("", 0), (1, 1));
+}
+
+#[test]
+fn locate_finds_nested_keys_and_array_elements() {
+    let src =
+        "name = \"x\"\n[vehicle]\nmass = 1\n[trajectory]\npoints = [[0, 0, 1], [1, \"a\", 0]]\n";
+    let at = |needle: &str| src.find(needle).expect("needle in source");
+    assert_eq!(locate(src, at("mass")).as_deref(), Some("vehicle.mass"));
+    assert_eq!(locate(src, at("1\n[traj")).as_deref(), Some("vehicle.mass"));
+    assert_eq!(
+        locate(src, at("\"a\"")).as_deref(),
+        Some("trajectory.points[1][1]")
+    );
+    assert_eq!(locate(src, at("\"x\"")).as_deref(), Some("name"));
+}
+
+#[test]
+fn humanize_rewrites_serde_messages() {
+    assert_eq!(
+        humanize("invalid type: string \"heavy\", expected f64"),
+        "expected a number, found string \"heavy\""
+    );
+    assert_eq!(
+        humanize("unknown field `mas`, expected one of `mass`, `inertia`"),
+        "unknown key; allowed keys here: mass, inertia"
+    );
+    assert_eq!(
+        humanize("invalid length 2, expected an array of length 3"),
+        "expected an array of 3 numbers [x, y, z], found 2 element(s)"
+    );
 }
