@@ -97,9 +97,7 @@ type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 /// A time-series chart with a linear y axis.
 fn linear_chart(
     area: &Area<'_>,
-    title: &str,
-    x_desc: &str,
-    y_desc: &str,
+    (title, x_desc, y_desc): (&str, &str, &str),
     x_range: (f64, f64),
     series: &[Series],
     marker: Option<f64>,
@@ -141,9 +139,7 @@ fn linear_chart(
 /// A time-series chart with a logarithmic y axis (values clamped to ≥ `floor`).
 fn log_chart(
     area: &Area<'_>,
-    title: &str,
-    x_desc: &str,
-    y_desc: &str,
+    (title, x_desc, y_desc): (&str, &str, &str),
     x_range: (f64, f64),
     series: &[Series],
     floor: f64,
@@ -300,9 +296,7 @@ pub fn write_run_plots(
             .collect();
         linear_chart(
             &a[0],
-            "d = r − r_R (world coordinates)",
-            "t (s)",
-            "d (m)",
+            ("d = r − r_R (world coordinates)", "t (s)", "d (m)"),
             t,
             &d,
             marker,
@@ -323,9 +317,7 @@ pub fn write_run_plots(
             .collect();
         linear_chart(
             &a[1],
-            "d̄ = R_Rᵀ d (reference coordinates)",
-            "t (s)",
-            "d̄ (m)",
+            ("d̄ = R_Rᵀ d (reference coordinates)", "t (s)", "d̄ (m)"),
             t,
             &db,
             marker,
@@ -338,9 +330,7 @@ pub fn write_run_plots(
         )];
         log_chart(
             &a[2],
-            "‖d‖ (log scale)",
-            "t (s)",
-            "‖d‖ (m)",
+            ("‖d‖ (log scale)", "t (s)", "‖d‖ (m)"),
             t,
             &norm,
             1e-16,
@@ -355,9 +345,7 @@ pub fn write_run_plots(
         )];
         linear_chart(
             &a[0],
-            "tilt error α = ∠(ē_z, e_z)",
-            "t (s)",
-            "α (rad)",
+            ("tilt error α = ∠(ē_z, e_z)", "t (s)", "α (rad)"),
             t,
             &alpha,
             marker,
@@ -370,9 +358,7 @@ pub fn write_run_plots(
         )];
         linear_chart(
             &a[1],
-            "twist error δ of D = P·Δ",
-            "t (s)",
-            "δ (rad)",
+            ("twist error δ of D = P·Δ", "t (s)", "δ (rad)"),
             t,
             &delta,
             marker,
@@ -398,9 +384,7 @@ pub fn write_run_plots(
         }
         linear_chart(
             &a[0],
-            "rotor forces applied (limits dashed)",
-            "t (s)",
-            "F (N)",
+            ("rotor forces applied (limits dashed)", "t (s)", "F (N)"),
             t,
             &f,
             marker,
@@ -413,9 +397,7 @@ pub fn write_run_plots(
         )];
         linear_chart(
             &a[1],
-            "commanded thrust",
-            "t (s)",
-            "f (N)",
+            ("commanded thrust", "t (s)", "f (N)"),
             t,
             &thrust,
             marker,
@@ -435,9 +417,7 @@ pub fn write_run_plots(
             )];
             linear_chart(
                 &a[0],
-                "free-fall margin (0 = free fall)",
-                "t (s)",
-                "margin (m/s²)",
+                ("free-fall margin (0 = free fall)", "t (s)", "margin (m/s²)"),
                 t,
                 &ff,
                 marker,
@@ -450,9 +430,7 @@ pub fn write_run_plots(
             )];
             linear_chart(
                 &a[1],
-                "distance to the law's singular set",
-                "t (s)",
-                "margin (1)",
+                ("distance to the law's singular set", "t (s)", "margin (1)"),
                 t,
                 &sm,
                 marker,
@@ -574,18 +552,14 @@ pub fn write_compare_plot(
         |a| {
             log_chart(
                 &a[0],
-                "position error ‖d‖ (log scale)",
-                "t (s)",
-                "‖d‖ (m)",
+                ("position error ‖d‖ (log scale)", "t (s)", "‖d‖ (m)"),
                 t,
                 &per(|r| r.position_error_world.norm()),
                 1e-16,
             )?;
             linear_chart(
                 &a[1],
-                "tilt error α",
-                "t (s)",
-                "α (rad)",
+                ("tilt error α", "t (s)", "α (rad)"),
                 t,
                 &per(|r| r.tilt_angle),
                 None,
@@ -593,9 +567,11 @@ pub fn write_compare_plot(
             )?;
             linear_chart(
                 &a[2],
-                "singularity margin (dynamic: 1 + D_zz, quasi-static: D_zz)",
-                "t (s)",
-                "margin (1)",
+                (
+                    "singularity margin (dynamic: 1 + D_zz, quasi-static: D_zz)",
+                    "t (s)",
+                    "margin (1)",
+                ),
                 t,
                 &per(|r| r.diagnostics.singularity_margin),
                 None,
