@@ -43,7 +43,7 @@ enum Command {
         /// A built-in scenario name (see `aerobat list`) or a path to a .toml file.
         #[arg(default_value = "paper")]
         scenario: String,
-        /// Controller: dynamic, quasi-static (lee, inertial, euler: baselines, not available yet).
+        /// Controller: dynamic, quasi-static, or a baseline: lee, inertial, euler.
         #[arg(long, short, value_name = "KIND", value_parser = parse_kind)]
         controller: Option<ControllerKind>,
         /// Do not draw the SVG plots.
@@ -65,7 +65,7 @@ enum Command {
         scenario: String,
         /// Comma-separated controller kinds.
         #[arg(long, value_name = "A,B,...", value_delimiter = ',', value_parser = parse_kind,
-              default_value = "dynamic,quasi-static")]
+              default_value = "dynamic,quasi-static,lee,inertial,euler")]
         controllers: Vec<ControllerKind>,
         #[command(flatten)]
         run: RunArgs,

@@ -184,7 +184,7 @@ pub fn singularity_margin_definition(kind: ControllerKind) -> &'static str {
         ControllerKind::QuasiStatic => "D_zz (0 = body thrust axis orthogonal to the reference)",
         ControllerKind::Inertial => "R_zz (0 = thrust axis horizontal)",
         ControllerKind::Euler => "cos(pitch) (0 = gimbal lock)",
-        ControllerKind::Lee => "controller-specific",
+        ControllerKind::Lee => "‖b3d × b1‖ (0 = heading construction undefined)",
     }
 }
 

@@ -13,7 +13,9 @@
 //! so that the attitude-rate error ω_D = ω − Dᵀω̄_R is ω_err.
 
 use aerobat_control::{
-    ControlDesignError, DynamicFeedback, DynamicGains, Pole, QuasiStaticFeedback, QuasiStaticGains,
+    ControlDesignError, DynamicFeedback, DynamicGains, EulerCascade, EulerGains,
+    InertialQuasiStatic, LeeController, LeeGains, Pole, QuasiStaticFeedback, QuasiStaticGains,
+    ScalarGains,
 };
 use aerobat_core::{Controller, Plant, Reference, ReferenceError, RigidBodyParams, RigidBodyState};
 use aerobat_flat::{
@@ -49,6 +51,12 @@ pub enum Law {
     Dynamic(DynamicFeedback),
     /// The quasi-static feedback (§4.2).
     QuasiStatic(QuasiStaticFeedback),
+    /// Lee et al.'s SE(3) controller (baseline, the control crate's default gains).
+    Lee(LeeController),
+    /// The inertial-frame quasi-static feedback (baseline, the scenario's quasi-static poles).
+    Inertial(InertialQuasiStatic),
+    /// The Euler-angle cascade (baseline, the control crate's default gains).
+    Euler(EulerCascade),
 }
 
 /// The poles a run uses, for the summary (rad/s; a pair is `re ± i·im`).
@@ -63,8 +71,26 @@ pub struct PolesUsed {
     /// Quasi-static: the 4 poles of (21b) along ē_x and ē_y.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub lateral: Option<Vec<PoleSpec>>,
-    /// The 2 poles of the torsion dynamics (17).
+    /// The 2 poles of the torsion dynamics (17) (moving-frame and inertial laws).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub delta: Vec<PoleSpec>,
+    /// Baselines (Lee, Euler): the 2 poles of the translational loop.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub translation: Option<Vec<PoleSpec>>,
+    /// Baselines (Lee, Euler): the 2 poles of the attitude loop.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub attitude: Option<Vec<PoleSpec>>,
+}
+
+/// The poles a scalar gain set was designed from.
+fn specs<const N: usize>(g: &ScalarGains<N>) -> Vec<PoleSpec> {
+    g.poles()
+        .iter()
+        .map(|p| match *p {
+            Pole::Real(re) => PoleSpec::Real(re),
+            Pole::ConjugatePair { re, im } => PoleSpec::Pair { re, im },
+        })
+        .collect()
 }
 
 impl serde::Serialize for PoleSpec {
@@ -410,6 +436,8 @@ impl Prepared {
                         along: None,
                         lateral: None,
                         delta: c.delta_poles.clone(),
+                        translation: None,
+                        attitude: None,
                     },
                 )
             }
@@ -427,11 +455,53 @@ impl Prepared {
                         along: Some(c.along_poles.clone()),
                         lateral: Some(c.lateral_poles.clone()),
                         delta: c.delta_poles.clone(),
+                        translation: None,
+                        attitude: None,
                     },
                 )
             }
-            ControllerKind::Lee | ControllerKind::Inertial | ControllerKind::Euler => {
-                unreachable!("unavailable kinds are rejected above")
+            ControllerKind::Inertial => {
+                let gains = QuasiStaticGains::from_poles(
+                    &poles(&c.along_poles),
+                    &poles(&c.lateral_poles),
+                    &poles(&c.delta_poles),
+                )
+                .map_err(|e| design_error("controller", &e))?;
+                (
+                    Law::Inertial(InertialQuasiStatic::new(model, gains)),
+                    PolesUsed {
+                        position: None,
+                        along: Some(c.along_poles.clone()),
+                        lateral: Some(c.lateral_poles.clone()),
+                        delta: c.delta_poles.clone(),
+                        translation: None,
+                        attitude: None,
+                    },
+                )
+            }
+            ControllerKind::Lee => {
+                let gains = LeeGains::default();
+                let used = PolesUsed {
+                    position: None,
+                    along: None,
+                    lateral: None,
+                    delta: Vec::new(),
+                    translation: Some(specs(gains.position())),
+                    attitude: Some(specs(gains.attitude())),
+                };
+                (Law::Lee(LeeController::new(model, gains)), used)
+            }
+            ControllerKind::Euler => {
+                let gains = EulerGains::default();
+                let used = PolesUsed {
+                    position: None,
+                    along: None,
+                    lateral: None,
+                    delta: Vec::new(),
+                    translation: Some(specs(gains.position())),
+                    attitude: Some(specs(gains.attitude())),
+                };
+                (Law::Euler(EulerCascade::new(model, gains)), used)
             }
         };
 
@@ -638,6 +708,12 @@ impl Prepared {
             (Law::QuasiStatic(c), Some(lag)) => {
                 self.simulate(plant.with_motor_lag(lag), c, x0, sink)
             }
+            (Law::Lee(c), None) => self.simulate(plant, c, x0, sink),
+            (Law::Lee(c), Some(lag)) => self.simulate(plant.with_motor_lag(lag), c, x0, sink),
+            (Law::Inertial(c), None) => self.simulate(plant, c, x0, sink),
+            (Law::Inertial(c), Some(lag)) => self.simulate(plant.with_motor_lag(lag), c, x0, sink),
+            (Law::Euler(c), None) => self.simulate(plant, c, x0, sink),
+            (Law::Euler(c), Some(lag)) => self.simulate(plant.with_motor_lag(lag), c, x0, sink),
         }
     }
 

@@ -116,27 +116,34 @@ fn bad_command_line_values() {
     );
 }
 
-/// The baselines are recognized names that are not wired yet: a clear error, nothing written.
+/// The Euler-angle cascade cannot fly the loop (gimbal lock at pitch ±90°): the flight fails
+/// with a message naming the instant and the cause, and the trace up to it is written.
 #[test]
-fn baselines_are_not_available_yet() {
-    for kind in ["lee", "inertial", "euler"] {
-        let dir = tmp_dir(&format!("baseline-{kind}"));
-        let out = aerobat(&[
-            "fly",
-            "loop",
-            "--controller",
-            kind,
-            "--out",
-            dir.to_str().unwrap(),
-        ]);
-        assert_eq!(out.status.code(), Some(1), "{kind}: {}", out.stderr);
-        assert!(
-            out.stderr.contains("not available yet"),
-            "{kind}: {}",
-            out.stderr
-        );
-        assert!(!dir.exists());
-    }
+fn euler_fails_on_the_loop_naming_instant_and_cause() {
+    let dir = tmp_dir("euler-loop");
+    let out = aerobat(&[
+        "fly",
+        "loop",
+        "--controller",
+        "euler",
+        "--no-plots",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(3), "{}", out.stderr);
+    assert!(out.stderr.contains("failed at t ="), "{}", out.stderr);
+    let s = read_summary(&dir);
+    assert_eq!(s["status"], "failed");
+    let t_fail = s["failure"]["stage_t"].as_f64().expect("failure instant");
+    let cause = s["failure"]["cause"].as_str().unwrap_or("");
+    assert!(out.stderr.contains(cause), "{}", out.stderr);
+    let trace = Trace::read(&dir.join("trace.csv"));
+    let last_t = trace.get(trace.rows.len() - 1, "t");
+    assert!(
+        last_t > 0.0 && last_t <= t_fail,
+        "trace ends at {last_t}, failure at {t_fail}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// The quasi-static law from d(0) = (0.3, 0, 0.2) m on the loop drives D_zz through 0 (its
@@ -213,7 +220,7 @@ fn compare_writes_the_table_and_overlay() {
         "compare",
         "heading-flip",
         "--controllers",
-        "dynamic,quasi-static,euler",
+        "dynamic,quasi-static,lee",
         "--duration",
         "2",
         "--out",
@@ -225,7 +232,7 @@ fn compare_writes_the_table_and_overlay() {
     assert_eq!(lines.len(), 4, "{csv}");
     assert!(lines[1].starts_with("dynamic,completed"), "{csv}");
     assert!(lines[2].starts_with("quasi-static,completed"), "{csv}");
-    assert!(lines[3].starts_with("euler,not available"), "{csv}");
+    assert!(lines[3].starts_with("lee,"), "{csv}");
     let md = std::fs::read_to_string(dir.join("compare.md")).expect("compare.md");
     assert!(md.contains("| dynamic | completed |"), "{md}");
     assert!(dir.join("compare.svg").exists());

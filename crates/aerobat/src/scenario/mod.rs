@@ -25,8 +25,9 @@ pub use validate::{DEFAULT_DT, MAX_STEPS};
 
 /// The controller families a scenario can ask for.
 ///
-/// `Lee`, `Inertial` and `Euler` are the baselines of the control crate; they are recognized
-/// (so files naming them parse) and reported as not available until they are implemented.
+/// `Lee`, `Inertial` and `Euler` are the baselines of the control crate (flown with its default
+/// gains; `Inertial` reads the quasi-static pole lists). A kind whose law is not implemented yet
+/// returns `false` from [`ControllerKind::is_available`] and is reported as "not available yet".
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ControllerKind {
     /// The moving-frame dynamic feedback (§4.1).
@@ -86,7 +87,10 @@ impl ControllerKind {
     /// [`crate::run`] and here).
     #[must_use]
     pub fn is_available(self) -> bool {
-        matches!(self, Self::Dynamic | Self::QuasiStatic)
+        // Every kind is wired; a kind added to the enum starts here as `false`.
+        match self {
+            Self::Dynamic | Self::QuasiStatic | Self::Lee | Self::Inertial | Self::Euler => true,
+        }
     }
 
     /// The names of every kind, comma-separated.
