@@ -6,22 +6,19 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 
 use crate::hat;
 
-/// `sin(x)/x`, accurate near 0.
-#[inline]
-fn sinc(x: f64) -> f64 {
-    if x.abs() < 1e-4 {
-        1.0 - x * x / 6.0
-    } else {
-        f64::sin(x) / x
-    }
-}
-
 /// Coefficients (a, b) of Rodrigues' formula exp(hat φ) = I + a·hat(φ) + b·hat(φ)² with
 /// a = sin θ/θ and b = (1 − cos θ)/θ², both accurate at θ → 0.
 #[inline]
 fn rodrigues_coefficients(theta: f64) -> (f64, f64) {
-    let half = sinc(0.5 * theta);
-    (sinc(theta), 0.5 * half * half)
+    if theta < 1e-4 {
+        let t2 = theta * theta;
+        (1.0 - t2 / 6.0, 0.5 - t2 / 24.0)
+    } else {
+        // One sin_cos of the half angle: sin θ = 2 s c, 1 − cos θ = 2 s².
+        let (s, c) = (0.5 * theta).sin_cos();
+        let inv = 1.0 / theta;
+        (2.0 * s * c * inv, 2.0 * s * s * inv * inv)
+    }
 }
 
 /// The rotation `exp(hat(phi))` of angle `‖phi‖` about `phi/‖phi‖` (Rodrigues' formula).
@@ -38,10 +35,24 @@ fn rodrigues_coefficients(theta: f64) -> (f64, f64) {
 /// ```
 #[must_use]
 pub fn exp(phi: &Vector3<f64>) -> Rotation3<f64> {
-    let theta = phi.norm();
-    let (a, b) = rodrigues_coefficients(theta);
-    let k = hat(phi);
-    Rotation3::from_matrix_unchecked(Matrix3::identity() + k * a + k * k * b)
+    let theta2 = phi.norm_squared();
+    let (a, b) = rodrigues_coefficients(theta2.sqrt());
+    // I + a·hat φ + b·hat² φ with hat² φ = φ φᵀ − θ² I, written out entry by entry.
+    let (x, y, z) = (phi.x, phi.y, phi.z);
+    let d = 1.0 - b * theta2;
+    let (bxy, bxz, byz) = (b * x * y, b * x * z, b * y * z);
+    let (ax, ay, az) = (a * x, a * y, a * z);
+    Rotation3::from_matrix_unchecked(Matrix3::new(
+        d + b * x * x,
+        bxy - az,
+        bxz + ay,
+        bxy + az,
+        d + b * y * y,
+        byz - ax,
+        bxz - ay,
+        byz + ax,
+        d + b * z * z,
+    ))
 }
 
 /// The rotation vector `phi` with `exp(phi) = r` and `‖phi‖ ∈ [0, π]`.
