@@ -2,7 +2,8 @@
 //! derivatives by de Casteljau's algorithm on the forward differences of the control points
 //! (well conditioned: no cancellation of large monomial coefficients), and the C⁶ smoothstep
 //! built from them: the degree-13 polynomial with control points (0⁷, 1⁷), whose derivatives of
-//! orders 1 to 6 vanish at both ends.
+//! orders 1 to 6 vanish at both ends (sampled through its closed form, a polynomial in
+//! τ(1 − τ) and 1 − 2τ, checked against the Bernstein form in the tests).
 
 /// Highest supported degree.
 pub(crate) const MAX_DEGREE: usize = 15;
@@ -95,23 +96,73 @@ pub(crate) fn smoothstep() -> Bernstein {
     Bernstein::new(&control)
 }
 
+/// S(τ), S′(τ), …, S⁽⁶⁾(τ) of the [`smoothstep`] in closed form, for τ ∈ [0, 1] (equal to
+/// `smoothstep().jet(τ)` to rounding, at a fraction of its cost):
+/// - S(τ) = Σ_{i=7}^{13} C(13, i) τⁱ (1 − τ)¹³⁻ⁱ (positive terms: no cancellation);
+/// - S′ = 13·C(12, 6)·u⁶ = 12012 u⁶ with u = τ(1 − τ) (only one forward difference of the
+///   control points is nonzero), and since u is quadratic (u′ = q = 1 − 2τ, u″ = −2),
+///   Faà di Bruno reduces to S⁽ᵐ⁺¹⁾ = Σ_{j ≤ m/2} m!/(j!(m − 2j)!)·(−1)ʲ qᵐ⁻²ʲ·g⁽ᵐ⁻ʲ⁾(u)
+///   with g(u) = 12012 u⁶.
+#[inline]
+pub(crate) fn smoothstep_jet(tau: f64) -> [f64; 7] {
+    /// C(13, 7 + j), j = 0..=6.
+    const VALUE: [f64; 7] = [1716.0, 1287.0, 715.0, 286.0, 78.0, 13.0, 1.0];
+    /// 12012·6!/(6 − r)!: g⁽ʳ⁾(u) = `G[r]`·u⁶⁻ʳ.
+    const G: [f64; 7] = [
+        12012.0, 72072.0, 360360.0, 1441440.0, 4324320.0, 8648640.0, 8648640.0,
+    ];
+    /// m!/(j!(m − 2j)!)·(−1)ʲ for m = 0..=5, j = 0..=2.
+    const FAA: [[f64; 3]; 6] = [
+        [1.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, -2.0, 0.0],
+        [1.0, -6.0, 0.0],
+        [1.0, -12.0, 12.0],
+        [1.0, -20.0, 60.0],
+    ];
+    let sigma = 1.0 - tau;
+    let u = tau * sigma;
+    let q = sigma - tau;
+    let mut tau_pow = [1.0; 7];
+    let mut sigma_pow = [1.0; 7];
+    let mut u_pow = [1.0; 7];
+    let mut q_pow = [1.0; 6];
+    for i in 1..7 {
+        tau_pow[i] = tau_pow[i - 1] * tau;
+        sigma_pow[i] = sigma_pow[i - 1] * sigma;
+        u_pow[i] = u_pow[i - 1] * u;
+    }
+    for i in 1..6 {
+        q_pow[i] = q_pow[i - 1] * q;
+    }
+    let mut out = [0.0; 7];
+    let mut value = 0.0;
+    for j in 0..7 {
+        value += VALUE[j] * tau_pow[j] * sigma_pow[6 - j];
+    }
+    out[0] = value * tau_pow[6] * tau;
+    for m in 0..6 {
+        let mut d = 0.0;
+        for j in 0..=(m / 2) {
+            d += FAA[m][j] * q_pow[m - 2 * j] * G[m - j] * u_pow[6 - m + j];
+        }
+        out[m + 1] = d;
+    }
+    out
+}
+
 /// A C⁶ transition of a scalar from `from` to `to` over [t_start, t_start + duration], held
 /// constant outside (so the held value joins with six vanishing derivatives).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Transition {
     pub(crate) t_start: f64,
     pub(crate) duration: f64,
-    step: Bernstein,
 }
 
 impl Transition {
     /// Requires `duration > 0` (checked by the public constructors).
     pub(crate) fn new(t_start: f64, duration: f64) -> Self {
-        Self {
-            t_start,
-            duration,
-            step: smoothstep(),
-        }
+        Self { t_start, duration }
     }
 
     /// s(t) ∈ [0, 1] and its first six time derivatives.
@@ -128,7 +179,7 @@ impl Transition {
             j[0] = 1.0;
             return j;
         }
-        let mut j = self.step.jet(tau);
+        let mut j = smoothstep_jet(tau);
         let inv = 1.0 / self.duration;
         let mut p = inv;
         for v in j.iter_mut().skip(1) {

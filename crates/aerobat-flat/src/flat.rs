@@ -6,8 +6,8 @@
 use aerobat_core::{Reference, ReferenceError, ReferenceSample};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
-use crate::heading::{Heading, TransportTable, frame_from_direction};
-use crate::jet::{angular_velocity, normalize};
+use crate::heading::{Heading, TransportTable, columns_from_normal};
+use crate::jet::{angular_velocity_from_columns, cross, cross_constant, normalize};
 use crate::trajectory::{PositionJet, PositionTrajectory};
 use crate::{PlanError, check_finite_vector, check_positive};
 
@@ -243,7 +243,9 @@ impl<T: PositionTrajectory> FlatReference<T> {
             return Err(ReferenceError::NonFinite { t });
         }
         let jet = self.trajectory.position_jet(t);
-        if !jet.iter().all(|v| v.iter().all(|c| c.is_finite())) {
+        // Branch-free finiteness check: x·0 is 0 for finite x and NaN otherwise.
+        let poison: f64 = jet.iter().map(|v| v.x * 0.0 + v.y * 0.0 + v.z * 0.0).sum();
+        if poison != 0.0 {
             return Err(ReferenceError::NonFinite { t });
         }
         let (axis, norm) = thrust_axis::<5>(
@@ -258,20 +260,25 @@ impl<T: PositionTrajectory> FlatReference<T> {
             strategy,
             margin,
         };
-        let (frame, heading_margin): ([Matrix3<f64>; 5], Option<f64>) = match &self.state {
+        // The column jets of R_R: ē_x to order 3, ē_y to order 4, and ē_z (= the thrust axis
+        // except for the minimal-rotation heading, whose frame jet is used as computed).
+        let (ex, ey, ez_minimal, heading_margin) = match &self.state {
             HeadingState::Velocity => {
                 let mut c = [Vector3::zeros(); 5];
                 c.copy_from_slice(&jet[1..6]);
-                let (f, m) = frame_from_direction(&axis, &c, self.thresholds.heading_margin)
-                    .map_err(undefined)?;
-                (f, Some(m))
+                let (ex, ey, m) =
+                    columns_from_normal(&axis, &cross(&axis, &c), self.thresholds.heading_margin)
+                        .map_err(undefined)?;
+                (ex, ey, None, Some(m))
             }
             HeadingState::Fixed(h) => {
-                let mut c = [Vector3::zeros(); 5];
-                c[0] = *h;
-                let (f, m) = frame_from_direction(&axis, &c, self.thresholds.heading_margin)
-                    .map_err(undefined)?;
-                (f, Some(m))
+                let (ex, ey, m) = columns_from_normal(
+                    &axis,
+                    &cross_constant(&axis, h),
+                    self.thresholds.heading_margin,
+                )
+                .map_err(undefined)?;
+                (ex, ey, None, Some(m))
             }
             HeadingState::MinimalRotation(table) => {
                 let axis_at = |s: f64| -> Result<([Vector3<f64>; 2], f64), ReferenceError> {
@@ -282,19 +289,36 @@ impl<T: PositionTrajectory> FlatReference<T> {
                 let f = table
                     .frame_jet(&axis_at, t, &axis)
                     .ok_or_else(|| undefined(0.0))?;
-                (f, None)
+                let column = |j: usize| f.map(|m| m.column(j).into_owned());
+                let ex = column(0);
+                (
+                    [ex[0], ex[1], ex[2], ex[3]],
+                    column(1),
+                    Some(column(2)),
+                    None,
+                )
             }
         };
-        let w = angular_velocity(&frame);
+        let ez = ez_minimal.as_ref().unwrap_or(&axis);
+        let w = angular_velocity_from_columns(&ex, &ey, ez);
+        let frame = Matrix3::from_columns(&[ex[0], ey[0], ez[0]]);
         let reference = ReferenceSample {
             t,
             position_derivatives: jet,
-            world_from_reference: Rotation3::from_matrix_unchecked(frame[0]),
+            world_from_reference: Rotation3::from_matrix_unchecked(frame),
             omega_derivatives: [w[0], w[1], w[2], w[3]],
             specific_thrust: [norm[0], norm[1], norm[2]],
             gravity_world: self.gravity_world,
         };
-        if !reference.is_finite() {
+        // The position jet, t and gravity are finite (checked above and at construction); the
+        // rest is checked branch-free as the jet was (this is `ReferenceSample::is_finite`
+        // restricted to the computed entries).
+        let poison = frame.iter().map(|c| c * 0.0).sum::<f64>()
+            + w.iter()
+                .map(|v| v.x * 0.0 + v.y * 0.0 + v.z * 0.0)
+                .sum::<f64>()
+            + (norm[0] * 0.0 + norm[1] * 0.0 + norm[2] * 0.0);
+        if poison != 0.0 {
             return Err(ReferenceError::NonFinite { t });
         }
         Ok(FlatSample {

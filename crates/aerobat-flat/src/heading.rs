@@ -75,6 +75,29 @@ pub(crate) fn frame_from_direction(
     Ok((jet::from_columns(&ex, &ey, axis), margin))
 }
 
+/// The column jets ē_x..ē_x⁽³⁾, ē_y..ē_y⁽⁴⁾ of a rotation jet and its heading margin.
+pub(crate) type FrameColumns = ([Vector3<f64>; 4], [Vector3<f64>; 5], f64);
+
+/// The column jets ē_x = ē_y × ē_z (to order 3) and ē_y = normalize(y) (to order 4) from the jet of y = ē_z × c (the
+/// caller computes it, cheaply for a constant c), with the margin ‖y‖; `Err(margin)` when the
+/// margin is below `threshold`.
+#[inline(always)]
+pub(crate) fn columns_from_normal(
+    axis: &[Vector3<f64>; 5],
+    y: &[Vector3<f64>; 5],
+    threshold: f64,
+) -> Result<FrameColumns, f64> {
+    let margin = y[0].norm();
+    if !(margin >= threshold) {
+        return Err(margin);
+    }
+    let (ey, _) = normalize(y);
+    // ē_x to order 3 is all that the angular-velocity jet needs.
+    let first = |v: &[Vector3<f64>; 5]| -> [Vector3<f64>; 4] { [v[0], v[1], v[2], v[3]] };
+    let ex = cross(&first(&ey), &first(axis));
+    Ok((ex, ey, margin))
+}
+
 /// The two charts of the minimal-rotation heading.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Chart {

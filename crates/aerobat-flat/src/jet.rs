@@ -28,20 +28,8 @@ const fn binomial_table() -> [[f64; MAX_LEN]; MAX_LEN] {
     t
 }
 
-/// Leibniz rule for the dot product of two vector jets.
-#[inline]
-pub(crate) fn dot<const N: usize>(a: &[Vector3<f64>; N], b: &[Vector3<f64>; N]) -> [f64; N] {
-    let mut out = [0.0; N];
-    for (k, o) in out.iter_mut().enumerate() {
-        for i in 0..=k {
-            *o += BINOM[k][i] * a[i].dot(&b[k - i]);
-        }
-    }
-    out
-}
-
 /// Leibniz rule for the cross product of two vector jets.
-#[inline]
+#[inline(always)]
 pub(crate) fn cross<const N: usize>(
     a: &[Vector3<f64>; N],
     b: &[Vector3<f64>; N],
@@ -74,17 +62,32 @@ pub(crate) fn mat_mul<const N: usize>(
 /// 2 n n⁽ᵏ⁾ + Σ_{i=1}^{k−1} C(k,i) n⁽ⁱ⁾ n⁽ᵏ⁻ⁱ⁾ = (a·a)⁽ᵏ⁾.
 ///
 /// Requires ‖a‖ > 0 (the callers check their singularity threshold first).
-#[inline]
+#[inline(always)]
 pub(crate) fn norm<const N: usize>(a: &[Vector3<f64>; N]) -> [f64; N] {
-    let q = dot(a, a);
+    // (a·a)⁽ᵏ⁾ by Leibniz, each symmetric pair of terms once: Σ_{2i<k} 2C(k,i) a⁽ⁱ⁾·a⁽ᵏ⁻ⁱ⁾
+    // plus C(k, k/2) ‖a⁽ᵏ⁄²⁾‖² for even k.
+    let mut q = [0.0; N];
+    for (k, qk) in q.iter_mut().enumerate() {
+        let mut s = 0.0;
+        for i in 0..k.div_ceil(2) {
+            s += BINOM[k][i] * a[i].dot(&a[k - i]);
+        }
+        *qk = 2.0 * s
+            + if k % 2 == 0 {
+                BINOM[k][k / 2] * a[k / 2].norm_squared()
+            } else {
+                0.0
+            };
+    }
     let mut n = [0.0; N];
     n[0] = a[0].norm();
+    let half_inv = 0.5 / n[0];
     for k in 1..N {
         let mut s = q[k];
         for i in 1..k {
             s -= BINOM[k][i] * n[i] * n[k - i];
         }
-        n[k] = s / (2.0 * n[0]);
+        n[k] = s * half_inv;
     }
     n
 }
@@ -93,16 +96,17 @@ pub(crate) fn norm<const N: usize>(a: &[Vector3<f64>; N]) -> [f64; N] {
 /// u⁽ᵏ⁾ = (a⁽ᵏ⁾ − Σ_{i<k} C(k,i) u⁽ⁱ⁾ n⁽ᵏ⁻ⁱ⁾)/n.
 ///
 /// Requires ‖a‖ > 0.
-#[inline]
+#[inline(always)]
 pub(crate) fn normalize<const N: usize>(a: &[Vector3<f64>; N]) -> ([Vector3<f64>; N], [f64; N]) {
     let n = norm(a);
+    let inv = 1.0 / n[0];
     let mut u = [Vector3::zeros(); N];
     for k in 0..N {
         let mut s = a[k];
         for i in 0..k {
             s -= u[i] * (BINOM[k][i] * n[k - i]);
         }
-        u[k] = s / n[0];
+        u[k] = s * inv;
     }
     (u, n)
 }
@@ -207,6 +211,49 @@ pub(crate) fn angular_velocity<const N: usize>(r: &[Matrix3<f64>; N]) -> [Vector
         w[k] = vee(&(rt * m));
     }
     w
+}
+
+/// The jet ω, ω̇, ω̈, ω⃛ of ω = vee(Rᵀ Ṙ) (body coordinates) from the column jets of
+/// R = [e_x e_y e_z] (e_x to order 3, e_y and e_z to order 4), without matrix products:
+/// (Rᵀ Ṙ)ᵢⱼ = eᵢ·ėⱼ, so ω = (e_z·ė_y, e_x·ė_z, e_y·ė_x) with e_y·ė_x = −e_x·ė_y, and by Leibniz
+/// ω⁽ᵏ⁾ = Σ_{i=0}^{k} C(k,i) (e_z⁽ⁱ⁾·e_y⁽ᵏ⁻ⁱ⁺¹⁾, e_x⁽ⁱ⁾·e_z⁽ᵏ⁻ⁱ⁺¹⁾, −e_x⁽ⁱ⁾·e_y⁽ᵏ⁻ⁱ⁺¹⁾).
+///
+/// Equal to [`angular_velocity`] of the matrix jet to rounding (both use RᵀR = I).
+#[inline(always)]
+pub(crate) fn angular_velocity_from_columns(
+    x: &[Vector3<f64>; 4],
+    y: &[Vector3<f64>; 5],
+    z: &[Vector3<f64>; 5],
+) -> [Vector3<f64>; 4] {
+    // (a·ḃ)⁽ᵏ⁾ = Σ C(k,i) a⁽ⁱ⁾·b⁽ᵏ⁻ⁱ⁺¹⁾ for k = 0..=3, unrolled (a is needed to order 3 only).
+    let leibniz = |a: &[Vector3<f64>], b: &[Vector3<f64>; 5]| -> [f64; 4] {
+        [
+            a[0].dot(&b[1]),
+            a[0].dot(&b[2]) + a[1].dot(&b[1]),
+            a[0].dot(&b[3]) + 2.0 * a[1].dot(&b[2]) + a[2].dot(&b[1]),
+            a[0].dot(&b[4]) + 3.0 * (a[1].dot(&b[3]) + a[2].dot(&b[2])) + a[3].dot(&b[1]),
+        ]
+    };
+    let (wx, wy, wz) = (leibniz(z, y), leibniz(x, z), leibniz(x, y));
+    [
+        Vector3::new(wx[0], wy[0], -wz[0]),
+        Vector3::new(wx[1], wy[1], -wz[1]),
+        Vector3::new(wx[2], wy[2], -wz[2]),
+        Vector3::new(wx[3], wy[3], -wz[3]),
+    ]
+}
+
+/// The cross product of a vector jet with a constant vector: (a × h)⁽ᵏ⁾ = a⁽ᵏ⁾ × h.
+#[inline(always)]
+pub(crate) fn cross_constant<const N: usize>(
+    a: &[Vector3<f64>; N],
+    h: &Vector3<f64>,
+) -> [Vector3<f64>; N] {
+    let mut out = [Vector3::zeros(); N];
+    for (o, ak) in out.iter_mut().zip(a.iter()) {
+        *o = ak.cross(h);
+    }
+    out
 }
 
 /// A matrix jet from three column jets.

@@ -1235,3 +1235,117 @@ fn minimal_rotation_holonomy_on_a_circle_is_the_enclosed_solid_angle() {
         }
     }
 }
+
+#[test]
+fn closed_form_smoothstep_matches_the_bernstein_form() {
+    let s = crate::bernstein::smoothstep();
+    let grid: Vec<f64> = (0..=2000).map(|i| f64::from(i) / 2000.0).collect();
+    // Scale of each order: its largest magnitude on [0, 1].
+    let mut scale = [0.0f64; 7];
+    for &tau in &grid {
+        for (sc, v) in scale.iter_mut().zip(s.jet(tau)) {
+            *sc = sc.max(v.abs());
+        }
+    }
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(41);
+    let random = (0..2000).map(|_| uniform(&mut rng, 0.0, 1.0));
+    for tau in grid.iter().copied().chain(random) {
+        let fast = crate::bernstein::smoothstep_jet(tau);
+        let reference = s.jet(tau);
+        for k in 0..7 {
+            assert!(
+                (fast[k] - reference[k]).abs() <= 1e-14 * scale[k],
+                "order {k} at {tau}: {} vs {}",
+                fast[k],
+                reference[k]
+            );
+        }
+    }
+}
+
+/// The flatness map as first written (kept as the oracle of the optimized one): full Leibniz
+/// cross products against the padded direction jet, the rotation jet as 3×3 matrices and ω̄ by
+/// the matrix recurrence hat(ω⁽ᵏ⁾) = Rᵀ(R⁽ᵏ⁺¹⁾ − Σ C(k,i) R⁽ⁱ⁾ hat(ω⁽ᵏ⁻ⁱ⁾)).
+fn oracle_sample<T: PositionTrajectory>(
+    trajectory: &T,
+    direction: Option<Vector3<f64>>,
+    t: f64,
+) -> aerobat_core::ReferenceSample {
+    let g = standard_gravity();
+    let jet = trajectory.position_jet(t);
+    let (axis, norm) = crate::flat::thrust_axis::<5>(&jet, &g, 1e-6, t).expect("no free fall");
+    let mut c = [Vector3::zeros(); 5];
+    match direction {
+        Some(h) => c[0] = h.normalize(),
+        None => c.copy_from_slice(&jet[1..6]),
+    }
+    let (frame, _) = crate::heading::frame_from_direction(&axis, &c, 1e-6).expect("regular");
+    let w = crate::jet::angular_velocity(&frame);
+    aerobat_core::ReferenceSample {
+        t,
+        position_derivatives: jet,
+        world_from_reference: nalgebra::Rotation3::from_matrix_unchecked(frame[0]),
+        omega_derivatives: [w[0], w[1], w[2], w[3]],
+        specific_thrust: [norm[0], norm[1], norm[2]],
+        gravity_world: g,
+    }
+}
+
+/// Compares the optimized sampling with [`oracle_sample`] (relative to each quantity's scale).
+fn check_against_oracle<T: PositionTrajectory + Clone>(
+    name: &str,
+    trajectory: &T,
+    direction: Option<Vector3<f64>>,
+) {
+    let heading = match direction {
+        Some(direction_world) => Heading::Fixed { direction_world },
+        None => Heading::Velocity,
+    };
+    let reference = FlatReference::new(trajectory.clone(), heading, standard_gravity())
+        .expect("valid reference");
+    let (t0, t1) = trajectory.time_span();
+    let close = |a: &Vector3<f64>, b: &Vector3<f64>, what: &str, t: f64| {
+        assert!(
+            (a - b).norm() <= 1e-13 * (1.0 + b.norm()),
+            "{name} {what} at {t}: {a:?} vs {b:?}"
+        );
+    };
+    for i in 0..=200 {
+        let t = t0 + (t1 - t0) * f64::from(i) / 200.0;
+        let fast = reference.sample(t).expect("regular");
+        let slow = oracle_sample(trajectory, direction, t);
+        assert_eq!(fast.position_derivatives, slow.position_derivatives);
+        let dr = fast.world_from_reference.matrix() - slow.world_from_reference.matrix();
+        assert!(dr.norm() <= 1e-14, "{name} R at {t}: {dr}");
+        for k in 0..4 {
+            let scale = slow.omega_derivatives[k].norm();
+            let err = (fast.omega_derivatives[k] - slow.omega_derivatives[k]).norm();
+            assert!(
+                err <= 1e-13 * (1.0 + scale),
+                "{name} omega order {k} at {t}: {err}"
+            );
+        }
+        close(
+            &Vector3::from(fast.specific_thrust),
+            &Vector3::from(slow.specific_thrust),
+            "specific thrust",
+            t,
+        );
+    }
+}
+
+#[test]
+fn optimized_sampling_matches_the_matrix_oracle() {
+    let x = Some(Vector3::x());
+    let circle = Circle::horizontal(Vector3::new(0.0, 0.0, 1.0), 1.0, 2.0).expect("valid");
+    check_against_oracle("circle", &circle, None);
+    check_against_oracle("circle fixed", &circle, Some(Vector3::new(1.0, 2.0, 0.5)));
+    check_against_oracle("vertical loop", &Circle::default_vertical_loop(), None);
+    check_against_oracle("barrel roll", &BarrelRoll::default(), None);
+    check_against_oracle("figure-eight", &FigureEight::default(), None);
+    check_against_oracle("paper cycloid", &PaperCycloid::default(), None);
+    check_against_oracle("paper cycloid fixed", &PaperCycloid::default(), x);
+    let line = Line::new(Vector3::zeros(), Vector3::new(3.0, 1.0, 1.0), 0.0, 4.0).expect("valid");
+    check_against_oracle("line", &line, x);
+    check_against_oracle("hover", &Hover::new(Vector3::new(0.0, 0.0, 1.0)), x);
+}
