@@ -1,10 +1,11 @@
 //! The hot paths allocate nothing: with a counting global allocator installed in this test
-//! binary, a controller evaluation (every law, regular and singular), a plant derivative (Σ, with
-//! drag in wind and turbulence, with motor lag and saturating rotors, with an external-wrench
-//! hook), a reference sample (every primitive, minimum-snap, every heading strategy), an RK4
-//! step of the plant and a continuous-time closed-loop RK4 step make zero heap allocations; and
-//! a whole simulation allocates the same small number of times (its set-up) whether it runs 1 s
-//! or 5 s, so no step allocates.
+//! binary, a controller evaluation (the moving-frame laws, regular and singular; the Lee,
+//! inertial and Euler baselines), a plant derivative (Σ, with drag in wind and turbulence, with
+//! motor lag and saturating rotors, with an external-wrench hook), a reference sample (every
+//! primitive, minimum-snap, every heading strategy), an RK4 step of the plant and a
+//! continuous-time closed-loop RK4 step make zero heap allocations; and a whole simulation
+//! allocates the same small number of times (its set-up) whether it runs 1 s or 5 s, so no step
+//! allocates.
 //!
 //! The counter is per thread (the test harness runs tests in parallel and allocates on its own
 //! threads), armed only around the measured closure, after one warm-up call.
@@ -18,7 +19,10 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::convert::Infallible;
 
-use aerobat_control::{DynamicFeedback, DynamicGains, QuasiStaticFeedback, QuasiStaticGains};
+use aerobat_control::{
+    DynamicFeedback, DynamicGains, EulerCascade, EulerGains, InertialQuasiStatic, LeeController,
+    LeeGains, QuasiStaticFeedback, QuasiStaticGains,
+};
 use aerobat_core::{
     Controller, Plant, Reference, ReferenceSample, RigidBodyState, Wrench, standard_gravity,
 };
@@ -141,6 +145,17 @@ fn controller_evaluation_does_not_allocate() {
     assert_no_allocation("quasi-static feedback", || {
         quasi_static.evaluate(0.7, &x, &(), &r)
     });
+    let lee = LeeController::new(params(), LeeGains::default());
+    let inertial = InertialQuasiStatic::new(params(), QuasiStaticGains::default());
+    let euler = EulerCascade::new(params(), EulerGains::default());
+    assert!(lee.evaluate(0.7, &x, &(), &r).is_ok());
+    assert_no_allocation("Lee SE(3)", || lee.evaluate(0.7, &x, &(), &r));
+    assert!(inertial.evaluate(0.7, &x, &(), &r).is_ok());
+    assert_no_allocation("inertial quasi-static", || {
+        inertial.evaluate(0.7, &x, &(), &r)
+    });
+    assert!(euler.evaluate(0.7, &x, &(), &r).is_ok());
+    assert_no_allocation("Euler cascade", || euler.evaluate(0.7, &x, &(), &r));
     // The error paths too: free fall (ξ₁ = 0), thrust axis antipodal (dynamic) and orthogonal
     // (quasi-static) to the reference.
     let free_fall = Vector2::zeros();

@@ -1,8 +1,11 @@
 //! aerobat's developer tasks, std only: `cargo xtask verify [--quick]` runs a linear list of
-//! named checks (format, lints, tests, docs, layering) and stops at the first failure with a hint
-//! on how to fix it; `cargo xtask layers` runs only the mechanical check of the crate layering of
-//! DESIGN.md §2 / ARCHITECTURE.md.
+//! named checks (format, lints, tests, benches in test mode, docs, layering) and stops at the
+//! first failure with a hint on how to fix it; `cargo xtask layers` runs only the mechanical
+//! check of the crate layering of DESIGN.md §2 / ARCHITECTURE.md; `cargo xtask bench` runs the
+//! criterion benchmarks and writes `target/bench-summary.json` and the tables of
+//! `docs/performance.md` (see `bench.rs`).
 
+mod bench;
 mod layers;
 
 use std::path::{Path, PathBuf};
@@ -49,6 +52,14 @@ const STEPS: &[Step] = &[
         slow: false,
         run: |root| cargo(root, &["test", "--workspace"], &[]),
         hint: "a unit, integration or doc test failed; rerun it alone with `cargo test -p <crate> <name>`",
+    },
+    Step {
+        name: "benches",
+        slow: true,
+        // Every bench target once in test mode (criterion runs each benchmark a single time,
+        // no timing); `--bench '*'` selects bench targets only, so unit tests do not run twice.
+        run: |root| cargo(root, &["test", "--workspace", "--bench", "*"], &[]),
+        hint: "a benchmark does not compile or panics; run it alone with `cargo test -p <crate> --bench <name>`",
     },
     Step {
         name: "doc",
@@ -132,7 +143,8 @@ fn verify(root: &Path, quick: bool) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-const USAGE: &str = "usage: cargo xtask <verify [--quick] | layers>";
+const USAGE: &str =
+    "usage: cargo xtask <verify [--quick] | layers | bench [--peer] [--collect] [-- <filter>]>";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -145,6 +157,10 @@ fn main() -> ExitCode {
     {
         ["verify"] => verify(&root, false),
         ["verify", "--quick"] => verify(&root, true),
+        ["bench", rest @ ..] => bench::run(
+            &root,
+            &rest.iter().map(|s| (*s).to_owned()).collect::<Vec<_>>(),
+        ),
         ["layers"] => match layers::check(&root) {
             Ok(v) if v.is_empty() => {
                 println!("layers ok");

@@ -1,0 +1,299 @@
+//! Criterion benchmarks of the simulator: one RKMK4 step of the plant alone; one closed-loop step
+//! in the sampled-data mode (controller once, RK4 of the plant under the held wrench, one
+//! reference sample) and in the continuous-time mode (reference and controller at every RK4
+//! stage); a full 10 s flight at dt = 1 ms in both modes without trace output; the same flight
+//! end to end with the CSV trace written to a file (construction included: what the RotorPy
+//! comparison of docs/performance.md times); and a 1000-run Monte Carlo campaign on 1 and 2
+//! threads (throughput in drone-steps).
+//!
+//! The scenario matches docs/peer/rotorpy_flight.py: the reference vehicle (0.8 kg, "+" layout,
+//! unlimited rotors) tracking a horizontal circle of radius 1 m at 0.2 Hz about (0, 0, 1) m with a
+//! fixed heading, starting at rest at the circle's first point. The harness is generic over the
+//! controller: the moving-frame laws and the baselines (Lee, inertial, Euler; default gains) get
+//! the same rows.
+
+use std::convert::Infallible;
+use std::hint::black_box;
+use std::time::Duration;
+
+use aerobat_control::{
+    DynamicFeedback, DynamicGains, EulerCascade, EulerGains, InertialQuasiStatic, LeeController,
+    LeeGains, QuasiStaticFeedback, QuasiStaticGains,
+};
+use aerobat_core::{Controller, Plant, Reference, RigidBodyState, Wrench, standard_gravity};
+use aerobat_flat::{Circle, FlatReference, Heading};
+use aerobat_plant::Quadrotor;
+use aerobat_sim::{Campaign, CsvTraceWriter, SimConfig, Simulation, rk4_step};
+use criterion::{
+    BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
+};
+use nalgebra::Vector3;
+use rand::RngExt;
+
+/// Integration step and control period of every benchmark, s.
+const DT: f64 = 1e-3;
+
+/// The reference of the scenario (matches RotorPy's `ThreeDCircularTraj` radius 1 m, 0.2 Hz).
+fn circle() -> FlatReference<Circle> {
+    let speed = 2.0 * std::f64::consts::PI * 0.2;
+    FlatReference::new(
+        Circle::horizontal(Vector3::new(0.0, 0.0, 1.0), 1.0, speed).expect("valid circle"),
+        Heading::Fixed {
+            direction_world: Vector3::x(),
+        },
+        standard_gravity(),
+    )
+    .expect("a horizontal circle with a fixed heading is a valid flat reference")
+}
+
+/// At rest at the circle's first point (so the loop starts with a 1.26 m/s velocity error).
+fn start() -> RigidBodyState {
+    RigidBodyState::at_rest(Vector3::new(1.0, 0.0, 1.0))
+}
+
+fn dynamic() -> DynamicFeedback {
+    DynamicFeedback::new(
+        *Quadrotor::reference().params().rigid_body(),
+        DynamicGains::default(),
+    )
+}
+
+fn quasi_static() -> QuasiStaticFeedback {
+    QuasiStaticFeedback::new(
+        *Quadrotor::reference().params().rigid_body(),
+        QuasiStaticGains::default(),
+    )
+}
+
+fn sampled(duration: f64) -> SimConfig {
+    SimConfig::new(DT, duration).with_control_period(DT)
+}
+
+/// One RKMK4 step of the plant under a held wrench, from a fixed mid-flight state (the cost does
+/// not depend on the state; advancing it under a constant torque would spin it up without end).
+fn bench_rk4(c: &mut Criterion) {
+    let plant = Quadrotor::reference();
+    let wrench = Wrench::new(0.8 * 9.81, Vector3::new(1e-3, -2e-3, 5e-4));
+    let x = RigidBodyState::new(
+        Vector3::new(1.0, 0.0, 1.0),
+        Vector3::new(0.0, 1.2, 0.0),
+        aerobat_so3::exp(&Vector3::new(0.1, -0.05, 0.3)),
+        Vector3::new(0.2, -0.1, 0.5),
+    );
+    let mut group = c.benchmark_group("sim");
+    group.bench_function("rk4_step", |b| {
+        b.iter(|| {
+            rk4_step(black_box(&x), 0.0, DT, |t, s| {
+                Ok::<_, Infallible>(plant.derivative(t, s, black_box(&wrench)))
+            })
+        });
+    });
+    group.finish();
+}
+
+/// The step, flight and campaign rows of one controller.
+fn bench_closed_loop<C>(c: &mut Criterion, name: &str, controller: &C)
+where
+    C: Controller + Clone + Sync,
+    C::State: Send,
+{
+    let plant = Quadrotor::reference();
+    let reference = circle();
+
+    // Sampled-data step: the state advances along the flight from one iteration to the next.
+    {
+        let mut t = 0.0;
+        let mut x = start();
+        let r0 = reference.sample(0.0).expect("regular reference");
+        let mut z = controller.initial_state(0.0, &x, &r0);
+        let mut group = c.benchmark_group("sim/step_sampled");
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let r = reference.sample(t).expect("regular reference");
+                let out = controller
+                    .evaluate(t, &plant.rigid_body(&x), &z, &r)
+                    .expect("regular evaluation");
+                x = rk4_step(&x, t, DT, |ts, s| {
+                    Ok::<_, Infallible>(plant.derivative(ts, s, &out.wrench))
+                })
+                .expect("infallible");
+                z = controller.advance_held(&z, &out, DT);
+                t += DT;
+            });
+        });
+        group.finish();
+    }
+    // Continuous-time step: reference and controller at every stage.
+    {
+        let mut t = 0.0;
+        let x0 = start();
+        let r0 = reference.sample(0.0).expect("regular reference");
+        let mut state = (x0, controller.initial_state(0.0, &x0, &r0));
+        let mut group = c.benchmark_group("sim/step_continuous");
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                state = rk4_step(&state, t, DT, |ts, (x, z)| {
+                    let r = reference.sample(ts).expect("regular reference");
+                    let out = controller
+                        .evaluate(ts, &plant.rigid_body(x), z, &r)
+                        .expect("regular evaluation");
+                    Ok::<_, Infallible>((
+                        plant.derivative(ts, x, &out.wrench),
+                        out.state_derivative,
+                    ))
+                })
+                .expect("infallible");
+                t += DT;
+            });
+        });
+        group.finish();
+    }
+    // Full 10 s flights without trace output (`()` sink; rows and metrics are still computed).
+    for (group_name, config) in [
+        ("sim/flight_10s_sampled", sampled(10.0)),
+        ("sim/flight_10s_continuous", SimConfig::new(DT, 10.0)),
+    ] {
+        let sim = Simulation::new(
+            plant.clone(),
+            controller.clone(),
+            reference.clone(),
+            start(),
+            config,
+        )
+        .expect("valid simulation");
+        let report = sim.run(&mut ());
+        assert!(
+            report.is_completed(),
+            "{group_name}/{name}: {:?}",
+            report.result
+        );
+        assert_eq!(report.steps, 10_000);
+        let mut group = c.benchmark_group(group_name);
+        flight_settings(&mut group);
+        group.bench_function(name, |b| b.iter(|| sim.run(&mut ())));
+        group.finish();
+    }
+    // End to end: build everything, simulate 10 s, write the CSV trace to a file.
+    {
+        let path =
+            std::env::temp_dir().join(format!("aerobat-bench-{name}-{}.csv", std::process::id()));
+        let flight = || {
+            let sim = Simulation::new(
+                Quadrotor::reference(),
+                controller.clone(),
+                circle(),
+                start(),
+                sampled(10.0),
+            )
+            .expect("valid simulation");
+            let file = std::fs::File::create(&path).expect("temp dir is writable");
+            let mut writer = CsvTraceWriter::new(file).expect("header written");
+            let report = sim.run(&mut writer);
+            writer.into_inner().expect("trace flushed");
+            report
+        };
+        assert!(flight().is_completed());
+        let rows = std::fs::read_to_string(&path).map_or(0, |s| s.lines().count());
+        assert_eq!(rows, 10_002, "header + 10 001 rows");
+        let mut group = c.benchmark_group("sim/flight_10s_csv");
+        flight_settings(&mut group);
+        group.bench_function(name, |b| b.iter(flight));
+        group.finish();
+        let _ = std::fs::remove_file(&path);
+    }
+}
+
+/// Flights take milliseconds: 10 flat samples (equal iteration counts) keep a row near 2 s.
+fn flight_settings(group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>) {
+    group
+        .sampling_mode(SamplingMode::Flat)
+        .sample_size(10)
+        .throughput(Throughput::Elements(10_000));
+}
+
+/// 1000 runs of 1 s at 1 kHz (sampled-data, dynamic feedback), each from its own seeded
+/// initial position error.
+fn bench_campaign<C>(c: &mut Criterion, controller: &C)
+where
+    C: Controller + Clone + Sync,
+    C::State: Send,
+{
+    const RUNS: usize = 1000;
+    let plant = Quadrotor::reference();
+    let reference = circle();
+    let run = |_: usize, rng: &mut rand_xoshiro::Xoshiro256PlusPlus| {
+        let offset = Vector3::new(
+            rng.random_range(-0.3..0.3),
+            rng.random_range(-0.3..0.3),
+            rng.random_range(-0.3..0.3),
+        );
+        let x0 = RigidBodyState::at_rest(start().position_world + offset);
+        Simulation::new(
+            plant.clone(),
+            controller.clone(),
+            reference.clone(),
+            x0,
+            sampled(1.0),
+        )
+        .expect("valid simulation")
+        .run(&mut ())
+    };
+    let check = Campaign::new(RUNS, 11)
+        .with_threads(1)
+        .run(run, None)
+        .expect("thread pool");
+    assert_eq!(
+        check.aggregate.completed, RUNS,
+        "every campaign run completes"
+    );
+    let mut group = c.benchmark_group(format!("sim/campaign_{RUNS}"));
+    group
+        .sampling_mode(SamplingMode::Flat)
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(4))
+        .throughput(Throughput::Elements((RUNS * 1000) as u64));
+    for threads in [1usize, 2] {
+        let campaign = Campaign::new(RUNS, 11).with_threads(threads);
+        group.bench_with_input(
+            BenchmarkId::from_parameter(threads),
+            &campaign,
+            |b, campaign| {
+                b.iter(|| campaign.run(run, None).expect("thread pool"));
+            },
+        );
+    }
+    group.finish();
+}
+
+fn bench_controllers(c: &mut Criterion) {
+    bench_closed_loop(c, "dynamic", &dynamic());
+    bench_closed_loop(c, "quasi_static", &quasi_static());
+    let params = *Quadrotor::reference().params().rigid_body();
+    bench_closed_loop(c, "lee", &LeeController::new(params, LeeGains::default()));
+    bench_closed_loop(
+        c,
+        "inertial",
+        &InertialQuasiStatic::new(params, QuasiStaticGains::default()),
+    );
+    bench_closed_loop(
+        c,
+        "euler",
+        &EulerCascade::new(params, EulerGains::default()),
+    );
+    bench_campaign(c, &dynamic());
+}
+
+fn config() -> Criterion {
+    Criterion::default()
+        .sample_size(20)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(2))
+}
+
+criterion_group! {
+    name = benches;
+    config = config();
+    targets = bench_rk4, bench_controllers
+}
+criterion_main!(benches);
