@@ -399,13 +399,17 @@ fn write_header<W: Write>(out: &mut W) -> std::io::Result<()> {
     out.write_all(b"\n")
 }
 
-/// Writes `v` so that `str::parse::<f64>` returns it exactly.
+/// Writes `v` so that `str::parse::<f64>` returns it exactly: the shortest round-trip digits
+/// (Ryū), `0`/`-0` for zeros and `NaN`/`inf`/`-inf` for non-finite values. Ryū formats a number in
+/// ≈ 20 ns where `Display` takes several times that, which matters at 41 columns per row.
 fn write_f64<W: Write>(out: &mut W, v: f64) -> std::io::Result<()> {
-    let a = v.abs();
-    if v == 0.0 || (1e-5..1e16).contains(&a) || !v.is_finite() {
-        write!(out, "{v}")
+    if v == 0.0 {
+        out.write_all(if v.is_sign_negative() { b"-0" } else { b"0" })
+    } else if v.is_finite() {
+        let mut buffer = ryu::Buffer::new();
+        out.write_all(buffer.format_finite(v).as_bytes())
     } else {
-        write!(out, "{v:e}")
+        write!(out, "{v}")
     }
 }
 
