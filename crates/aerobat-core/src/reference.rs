@@ -125,22 +125,20 @@ impl ReferenceSample {
     #[must_use]
     pub fn is_finite(&self) -> bool {
         let mut acc = self.t * 0.0;
-        for v in self
-            .position_derivatives
-            .iter()
-            .chain(self.omega_derivatives.iter())
-        {
+        for v in &self.position_derivatives {
+            acc += v.x * 0.0 + v.y * 0.0 + v.z * 0.0;
+        }
+        for v in &self.omega_derivatives {
             acc += v.x * 0.0 + v.y * 0.0 + v.z * 0.0;
         }
         let g = &self.gravity_world;
         acc += g.x * 0.0 + g.y * 0.0 + g.z * 0.0;
-        acc += self
-            .world_from_reference
-            .matrix()
-            .iter()
-            .map(|c| c * 0.0)
-            .sum::<f64>();
-        acc += self.specific_thrust.iter().map(|c| c * 0.0).sum::<f64>();
+        let m = self.world_from_reference.matrix();
+        for c in m.iter() {
+            acc += c * 0.0;
+        }
+        let f = &self.specific_thrust;
+        acc += f[0] * 0.0 + f[1] * 0.0 + f[2] * 0.0;
         acc == 0.0
     }
 }
