@@ -441,34 +441,21 @@ impl Prepared {
                     },
                 )
             }
-            ControllerKind::QuasiStatic => {
+            // The inertial-frame law is the quasi-static solve in world coordinates: same poles.
+            ControllerKind::QuasiStatic | ControllerKind::Inertial => {
                 let gains = QuasiStaticGains::from_poles(
                     &poles(&c.along_poles),
                     &poles(&c.lateral_poles),
                     &poles(&c.delta_poles),
                 )
                 .map_err(|e| design_error("controller", &e))?;
+                let law = if controller == ControllerKind::Inertial {
+                    Law::Inertial(InertialQuasiStatic::new(model, gains))
+                } else {
+                    Law::QuasiStatic(QuasiStaticFeedback::new(model, gains))
+                };
                 (
-                    Law::QuasiStatic(QuasiStaticFeedback::new(model, gains)),
-                    PolesUsed {
-                        position: None,
-                        along: Some(c.along_poles.clone()),
-                        lateral: Some(c.lateral_poles.clone()),
-                        delta: c.delta_poles.clone(),
-                        translation: None,
-                        attitude: None,
-                    },
-                )
-            }
-            ControllerKind::Inertial => {
-                let gains = QuasiStaticGains::from_poles(
-                    &poles(&c.along_poles),
-                    &poles(&c.lateral_poles),
-                    &poles(&c.delta_poles),
-                )
-                .map_err(|e| design_error("controller", &e))?;
-                (
-                    Law::Inertial(InertialQuasiStatic::new(model, gains)),
+                    law,
                     PolesUsed {
                         position: None,
                         along: Some(c.along_poles.clone()),
