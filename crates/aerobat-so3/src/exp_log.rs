@@ -6,15 +6,49 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 
 use crate::hat;
 
+/// Largest θ² at which [`rodrigues_coefficients`] uses its series (θ < 0.3 rad). The first
+/// omitted terms there are θ¹⁴/15! ≈ 3.7e-20 and θ¹⁴/16! ≈ 2.3e-21, far below half an ulp.
+const SERIES_THETA2: f64 = 0.09;
+
 /// Coefficients (a, b) of Rodrigues' formula exp(hat φ) = I + a·hat(φ) + b·hat(φ)² with
-/// a = sin θ/θ and b = (1 − cos θ)/θ², both accurate at θ → 0.
+/// a = sin θ/θ and b = (1 − cos θ)/θ², from θ² (accurate at θ → 0, exactly (1, ½) at 0).
+///
+/// Below θ² = 0.09 both are their Taylor series in θ² to θ¹²: no square root, no
+/// `sin_cos`, no division. An integrator step rotates by h‖ω‖ ≪ 0.3 rad, so this is the branch
+/// the simulator takes at every stage.
 #[inline]
-fn rodrigues_coefficients(theta: f64) -> (f64, f64) {
-    if theta < 1e-4 {
-        let t2 = theta * theta;
-        (1.0 - t2 / 6.0, 0.5 - t2 / 24.0)
+fn rodrigues_coefficients(theta2: f64) -> (f64, f64) {
+    if theta2 < SERIES_THETA2 {
+        // a = Σ (−x)ᵏ/(2k+1)!, b = Σ (−x)ᵏ/(2k+2)!, k = 0..=6, by Estrin's scheme: the
+        // simulator's stages chain through this, so latency (3 levels, not Horner's 6) counts.
+        let x = theta2;
+        let x2 = x * x;
+        let x4 = x2 * x2;
+        let estrin = |c: [f64; 7]| {
+            (c[0] + c[1] * x) + x2 * (c[2] + c[3] * x) + x4 * ((c[4] + c[5] * x) + x2 * c[6])
+        };
+        let a = estrin([
+            1.0,
+            -1.0 / 6.0,
+            1.0 / 120.0,
+            -1.0 / 5040.0,
+            1.0 / 362_880.0,
+            -1.0 / 39_916_800.0,
+            1.0 / 6_227_020_800.0,
+        ]);
+        let b = estrin([
+            0.5,
+            -1.0 / 24.0,
+            1.0 / 720.0,
+            -1.0 / 40_320.0,
+            1.0 / 3_628_800.0,
+            -1.0 / 479_001_600.0,
+            1.0 / 87_178_291_200.0,
+        ]);
+        (a, b)
     } else {
         // One sin_cos of the half angle: sin θ = 2 s c, 1 − cos θ = 2 s².
+        let theta = theta2.sqrt();
         let (s, c) = (0.5 * theta).sin_cos();
         let inv = 1.0 / theta;
         (2.0 * s * c * inv, 2.0 * s * s * inv * inv)
@@ -36,7 +70,7 @@ fn rodrigues_coefficients(theta: f64) -> (f64, f64) {
 #[must_use]
 pub fn exp(phi: &Vector3<f64>) -> Rotation3<f64> {
     let theta2 = phi.norm_squared();
-    let (a, b) = rodrigues_coefficients(theta2.sqrt());
+    let (a, b) = rodrigues_coefficients(theta2);
     // I + a·hat φ + b·hat² φ with hat² φ = φ φᵀ − θ² I, written out entry by entry.
     let (x, y, z) = (phi.x, phi.y, phi.z);
     let d = 1.0 - b * theta2;
@@ -174,7 +208,43 @@ fn jacobian_coefficients(theta: f64) -> (f64, f64) {
             1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0,
         )
     } else {
-        let (_, b) = rodrigues_coefficients(theta);
+        let (_, b) = rodrigues_coefficients(theta * theta);
         (b, (theta - f64::sin(theta)) / (theta * theta * theta))
+    }
+}
+
+#[cfg(test)]
+mod series_tests {
+    use super::{SERIES_THETA2, rodrigues_coefficients};
+
+    /// The closed forms sin θ/θ and (1 − cos θ)/θ² (the latter through the half angle, which
+    /// has no cancellation), in f64.
+    fn closed_form(theta: f64) -> (f64, f64) {
+        let s = (0.5 * theta).sin();
+        (theta.sin() / theta, 2.0 * s * s / (theta * theta))
+    }
+
+    /// The series branch agrees with the closed forms to a few ulps on the whole interval it
+    /// serves, and the two branches meet at the switch.
+    #[test]
+    fn rodrigues_series_matches_the_closed_form() {
+        let mut worst: f64 = 0.0;
+        for i in 1..=3000 {
+            let theta = 1e-4 + (0.3 - 1e-4) * f64::from(i) / 3000.0;
+            let theta2 = theta * theta;
+            if theta2 >= SERIES_THETA2 {
+                continue;
+            }
+            let (a, b) = rodrigues_coefficients(theta2);
+            let (a_ref, b_ref) = closed_form(theta);
+            worst = worst
+                .max(((a - a_ref) / a_ref).abs())
+                .max(((b - b_ref) / b_ref).abs());
+        }
+        assert!(worst < 5e-16, "worst relative deviation {worst:e}");
+        let below = rodrigues_coefficients(SERIES_THETA2 * (1.0 - f64::EPSILON));
+        let above = rodrigues_coefficients(SERIES_THETA2);
+        assert!((below.0 - above.0).abs() < 4e-16 && (below.1 - above.1).abs() < 4e-16);
+        assert_eq!(rodrigues_coefficients(0.0), (1.0, 0.5));
     }
 }
