@@ -4,8 +4,8 @@
 //! the 2nd-order dynamics (17).
 
 use aerobat_core::{
-    ControlError, ControlOutput, Controller, Diagnostics, ReferenceSample, RigidBodyParams,
-    RigidBodyState, Singularity, Wrench,
+    ControlError, ControlOutput, Controller, Diagnostics, ReferenceOrder, ReferenceSample,
+    RigidBodyParams, RigidBodyState, Singularity, Wrench,
 };
 use nalgebra::{Vector2, Vector3};
 
@@ -157,6 +157,11 @@ impl DynamicFeedback {
 
 impl Controller for DynamicFeedback {
     type State = Vector2<f64>;
+
+    /// r_R⁽⁴⁾ in the snap command (19), ω̄_R and ω̄̇_R in the inversion: [`ReferenceOrder::Snap`].
+    fn reference_order(&self) -> ReferenceOrder {
+        ReferenceOrder::Snap
+    }
 
     /// ξ(0) per [`InitialThrust`] (default: the reference's nominal f_R/m and ḟ_R/m at t₀).
     fn initial_state(&self, _t: f64, _x: &RigidBodyState, r: &ReferenceSample) -> Vector2<f64> {

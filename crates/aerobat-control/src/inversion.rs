@@ -4,7 +4,9 @@
 //! controllers"), the static feedback (15) τ = Θω̇ + ω × Θω, and the transport of derivatives
 //! between the world and the moving reference frame (R_Rᵀ d⁽ⁿ⁾ = Σ C(n,k) M_k d̄⁽ⁿ⁻ᵏ⁾).
 
-use aerobat_core::{ControlError, ReferenceSample, RigidBodyParams, RigidBodyState, Singularity};
+use aerobat_core::{
+    ControlError, FiniteCheck, ReferenceSample, RigidBodyParams, RigidBodyState, Singularity,
+};
 use aerobat_so3::{So3Error, TiltTwist};
 use nalgebra::{Rotation3, Vector2, Vector3};
 
@@ -133,35 +135,22 @@ impl AttitudeError {
     }
 }
 
-/// 0 when every entry is finite, NaN otherwise (branch-free: a finite v gives v·0 = ±0).
-#[inline]
-fn zero_if_finite(values: &[Vector3<f64>]) -> f64 {
-    values
-        .iter()
-        .fold(0.0, |acc, v| acc + v.x * 0.0 + v.y * 0.0 + v.z * 0.0)
-}
-
 /// Checks the inputs of a law for NaN and ∞ (the state, the controller state `z` and the
-/// reference sample), naming the first offending one.
+/// reference sample), naming the first offending one. The fast path is one branch-free
+/// [`FiniteCheck`] over everything.
 pub(crate) fn check_finite(
     x: &RigidBodyState,
     z: &[f64],
     r: &ReferenceSample,
 ) -> Result<(), ControlError> {
-    let m = x.world_from_body.matrix();
-    let rr = r.world_from_reference.matrix();
-    let mut acc = zero_if_finite(&[x.position_world, x.velocity_world, x.omega_body])
-        + zero_if_finite(&r.position_derivatives)
-        + zero_if_finite(&r.omega_derivatives)
-        + (r.gravity_world.x + r.gravity_world.y + r.gravity_world.z) * 0.0
-        + (r.t + r.specific_thrust[0] + r.specific_thrust[1] + r.specific_thrust[2]) * 0.0;
-    for k in 0..9 {
-        acc += m[k] * 0.0 + rr[k] * 0.0;
-    }
-    for v in z {
-        acc += v * 0.0;
-    }
-    if acc == 0.0 {
+    let mut check = FiniteCheck::new();
+    check
+        .vector(&x.position_world)
+        .vector(&x.velocity_world)
+        .vector(x.world_from_body.matrix())
+        .vector(&x.omega_body)
+        .slice(z);
+    if check.all_finite() && r.is_finite() {
         return Ok(());
     }
     // Slow path: say which input it was.

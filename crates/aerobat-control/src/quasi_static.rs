@@ -4,8 +4,8 @@
 //! the thrust solved from the force balance (23) (NOTES form, which avoids errata 7 and 8).
 
 use aerobat_core::{
-    ControlError, ControlOutput, Controller, Diagnostics, ReferenceSample, RigidBodyParams,
-    RigidBodyState, Singularity, Wrench,
+    ControlError, ControlOutput, Controller, Diagnostics, ReferenceOrder, ReferenceSample,
+    RigidBodyParams, RigidBodyState, Singularity, Wrench,
 };
 use nalgebra::{Rotation3, Vector2, Vector3};
 
@@ -238,6 +238,11 @@ impl QuasiStaticFeedback {
 impl Controller for QuasiStaticFeedback {
     type State = ();
 
+    /// ω̄_R to its third derivative in the transport terms: [`ReferenceOrder::Full`].
+    fn reference_order(&self) -> ReferenceOrder {
+        ReferenceOrder::Full
+    }
+
     fn initial_state(&self, _t: f64, _x: &RigidBodyState, _r: &ReferenceSample) {}
 
     fn evaluate(
@@ -247,6 +252,13 @@ impl Controller for QuasiStaticFeedback {
         _z: &(),
         r: &ReferenceSample,
     ) -> Result<ControlOutput<()>, ControlError> {
+        // The transport terms need ω̄_R to its third derivative (r_R⁽⁶⁾).
+        if r.order < ReferenceOrder::Full {
+            return Err(ControlError::ReferenceOrder {
+                needed: ReferenceOrder::Full,
+                provided: r.order,
+            });
+        }
         check_finite(x, &[], r)?;
         let attitude = AttitudeError::new(x, r, self.thresholds.antipodal())?;
         let frame = ErrorFrame {

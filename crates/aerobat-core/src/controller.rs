@@ -5,7 +5,7 @@
 
 use nalgebra::Vector3;
 
-use crate::reference::ReferenceSample;
+use crate::reference::{ReferenceOrder, ReferenceSample};
 use crate::rigid_body::{RigidBodyState, Wrench};
 use crate::state::State;
 
@@ -49,6 +49,14 @@ pub enum ControlError {
         singularity: Singularity,
         /// Distance to it in the law's own measure (documented by each controller).
         margin: f64,
+    },
+    /// The reference sample carries fewer derivatives than the law needs.
+    #[error("the law needs a {needed} reference sample, got {provided}")]
+    ReferenceOrder {
+        /// What the law needs ([`Controller::reference_order`]).
+        needed: ReferenceOrder,
+        /// What the sample has.
+        provided: ReferenceOrder,
     },
     /// An input (state, controller state or reference) is NaN or infinite.
     #[error("non-finite {what}")]
@@ -94,6 +102,12 @@ pub trait Controller {
     type State: State;
     /// The controller state to start from at time `t` (s), state `x` and reference `r`.
     fn initial_state(&self, t: f64, x: &RigidBodyState, r: &ReferenceSample) -> Self::State;
+    /// The least [`ReferenceOrder`] `evaluate` needs; the simulator samples the reference to
+    /// this order. The default, `Full`, is always safe; a law that reads no more than r_R⁽⁴⁾
+    /// and ω̄̇_R says `Snap` and halves the cost of sampling.
+    fn reference_order(&self) -> ReferenceOrder {
+        ReferenceOrder::Full
+    }
     /// Evaluates the law. Must not allocate or panic; never returns NaN.
     fn evaluate(
         &self,
@@ -120,6 +134,9 @@ impl<C: Controller + ?Sized> Controller for &C {
     type State = C::State;
     fn initial_state(&self, t: f64, x: &RigidBodyState, r: &ReferenceSample) -> Self::State {
         (**self).initial_state(t, x, r)
+    }
+    fn reference_order(&self) -> ReferenceOrder {
+        (**self).reference_order()
     }
     fn evaluate(
         &self,

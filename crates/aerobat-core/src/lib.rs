@@ -7,14 +7,16 @@
 //! axes as columns, `omega_body` = ω with Ṙ = R·hat(ω).
 
 mod controller;
+mod finite;
 mod plant;
 mod reference;
 mod rigid_body;
 mod state;
 
 pub use controller::{ControlError, ControlOutput, Controller, Diagnostics, Singularity};
+pub use finite::FiniteCheck;
 pub use plant::{Actuation, Plant};
-pub use reference::{Reference, ReferenceError, ReferenceSample};
+pub use reference::{Reference, ReferenceError, ReferenceOrder, ReferenceSample};
 pub use rigid_body::{ParamError, RigidBodyParams, RigidBodyState, RigidBodyTangent, Wrench};
 pub use state::{State, Tangent};
 

@@ -4,13 +4,47 @@
 
 use nalgebra::{Rotation3, Vector3};
 
+use crate::finite::FiniteCheck;
 use crate::rigid_body::{RigidBodyParams, Wrench};
 
-/// One sample of a reference trajectory (r_R, R_R) with its derivatives.
+/// How much of a [`ReferenceSample`] its consumer needs. Ordered: `Snap < Full`, and a
+/// reference asked for one order may always return a higher one.
 ///
 /// The quasi-static feedback needs ω̄_R up to its third derivative and therefore r_R up to the
-/// sixth; the dynamic feedback needs r_R⁽⁴⁾, ω̄_R and ω̄̇_R. Everything here is mass-free; the
-/// nominal wrench of a particular vehicle is [`ReferenceSample::nominal_wrench`].
+/// sixth ([`ReferenceOrder::Full`]); the dynamic feedback and the baselines need r_R⁽⁴⁾, ω̄_R
+/// and ω̄̇_R ([`ReferenceOrder::Snap`]). The flatness map costs about the square of the number
+/// of derivatives it carries, so asking for `Snap` roughly halves a sample.
+///
+/// # Example
+/// ```
+/// use aerobat_core::ReferenceOrder;
+/// assert!(ReferenceOrder::Snap < ReferenceOrder::Full);
+/// assert_eq!(ReferenceOrder::default(), ReferenceOrder::Full);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub enum ReferenceOrder {
+    /// r_R…r_R⁽⁴⁾, R_R, ω̄_R, ω̄̇_R and f_R/m with two derivatives. In a sample of this order
+    /// `omega_derivatives[2..]` are zero, and so may be `position_derivatives[5..]`.
+    Snap,
+    /// Every field: r_R…r_R⁽⁶⁾ and ω̄_R…ω̄⃛_R.
+    #[default]
+    Full,
+}
+
+impl core::fmt::Display for ReferenceOrder {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            Self::Snap => "snap (r_R to its 4th derivative, omega_R to its 1st)",
+            Self::Full => "full (r_R to its 6th derivative, omega_R to its 3rd)",
+        })
+    }
+}
+
+/// One sample of a reference trajectory (r_R, R_R) with its derivatives, complete up to
+/// [`ReferenceSample::order`].
+///
+/// Everything here is mass-free; the nominal wrench of a particular vehicle is
+/// [`ReferenceSample::nominal_wrench`].
 ///
 /// # Example
 /// ```
@@ -36,6 +70,8 @@ pub struct ReferenceSample {
     pub specific_thrust: [f64; 3],
     /// The gravity vector the reference was planned for, world coordinates, m/s².
     pub gravity_world: Vector3<f64>,
+    /// Which entries are meaningful (see [`ReferenceOrder`]); entries above it are zero.
+    pub order: ReferenceOrder,
 }
 
 impl ReferenceSample {
@@ -57,6 +93,7 @@ impl ReferenceSample {
             omega_derivatives: [Vector3::zeros(); 4],
             specific_thrust: [gravity_world.norm(), 0.0, 0.0],
             gravity_world,
+            order: ReferenceOrder::Full,
         }
     }
 
@@ -118,28 +155,20 @@ impl ReferenceSample {
         )
     }
 
-    /// `true` when every field is finite.
-    ///
-    /// Branch-free: `v·0` is ±0 for finite v and NaN otherwise, so the sum of all those products
-    /// is zero exactly when every entry is finite (this runs on every controller evaluation).
+    /// `true` when every field is finite (branch-free, [`FiniteCheck`]: this runs on every
+    /// controller evaluation).
     #[must_use]
+    #[inline]
     pub fn is_finite(&self) -> bool {
-        let mut acc = self.t * 0.0;
-        for v in &self.position_derivatives {
-            acc += v.x * 0.0 + v.y * 0.0 + v.z * 0.0;
-        }
-        for v in &self.omega_derivatives {
-            acc += v.x * 0.0 + v.y * 0.0 + v.z * 0.0;
-        }
-        let g = &self.gravity_world;
-        acc += g.x * 0.0 + g.y * 0.0 + g.z * 0.0;
-        let m = self.world_from_reference.matrix();
-        for c in m.iter() {
-            acc += c * 0.0;
-        }
-        let f = &self.specific_thrust;
-        acc += f[0] * 0.0 + f[1] * 0.0 + f[2] * 0.0;
-        acc == 0.0
+        let mut check = FiniteCheck::new();
+        check
+            .scalar(self.t)
+            .vectors(&self.position_derivatives)
+            .vectors(&self.omega_derivatives)
+            .vector(&self.gravity_world)
+            .vector(self.world_from_reference.matrix())
+            .slice(&self.specific_thrust);
+        check.all_finite()
     }
 }
 
@@ -174,13 +203,33 @@ pub enum ReferenceError {
 
 /// A reference trajectory the simulator and controllers can sample. Sampling must not allocate.
 pub trait Reference {
-    /// The reference at time `t` (s).
+    /// The complete reference at time `t` (s), of order [`ReferenceOrder::Full`].
     fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError>;
+
+    /// The reference at time `t` (s), complete at least up to `order` (the simulator asks for
+    /// the [`Controller::reference_order`](crate::Controller::reference_order) of the law it
+    /// runs). The default returns the full [`Reference::sample`]; references that can stop
+    /// early override it.
+    fn sample_to_order(
+        &self,
+        t: f64,
+        order: ReferenceOrder,
+    ) -> Result<ReferenceSample, ReferenceError> {
+        let _ = order;
+        self.sample(t)
+    }
 }
 
 impl<R: Reference + ?Sized> Reference for &R {
     fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
         (**self).sample(t)
+    }
+    fn sample_to_order(
+        &self,
+        t: f64,
+        order: ReferenceOrder,
+    ) -> Result<ReferenceSample, ReferenceError> {
+        (**self).sample_to_order(t, order)
     }
 }
 
@@ -188,9 +237,17 @@ impl<R: Reference + ?Sized> Reference for Box<R> {
     fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
         (**self).sample(t)
     }
+    fn sample_to_order(
+        &self,
+        t: f64,
+        order: ReferenceOrder,
+    ) -> Result<ReferenceSample, ReferenceError> {
+        (**self).sample_to_order(t, order)
+    }
 }
 
-/// A constant sample is a (stationary) reference.
+/// A constant sample is a (stationary) reference of its own order (a `Snap` sample answers
+/// [`Reference::sample`] with `Snap`: it has nothing more).
 impl Reference for ReferenceSample {
     fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
         Ok(ReferenceSample { t, ..*self })

@@ -4,6 +4,7 @@
 
 use nalgebra::{Matrix3, Rotation3, SymmetricEigen, Vector3};
 
+use crate::finite::FiniteCheck;
 use crate::state::{State, Tangent};
 
 /// The state of a rigid body: `position_world` r, `velocity_world` v = ṙ, `world_from_body` R
@@ -107,14 +108,13 @@ impl Tangent for RigidBodyTangent {
     }
     #[inline]
     fn is_finite(&self) -> bool {
-        [
-            &self.velocity_world,
-            &self.acceleration_world,
-            &self.omega_body,
-            &self.angular_acceleration_body,
-        ]
-        .iter()
-        .all(|v| v.iter().all(|c| c.is_finite()))
+        let mut check = FiniteCheck::new();
+        check
+            .vector(&self.velocity_world)
+            .vector(&self.acceleration_world)
+            .vector(&self.omega_body)
+            .vector(&self.angular_acceleration_body);
+        check.all_finite()
     }
 }
 
@@ -132,10 +132,13 @@ impl State for RigidBodyState {
     }
     #[inline]
     fn is_finite(&self) -> bool {
-        [&self.position_world, &self.velocity_world, &self.omega_body]
-            .iter()
-            .all(|v| v.iter().all(|c| c.is_finite()))
-            && self.world_from_body.matrix().iter().all(|c| c.is_finite())
+        let mut check = FiniteCheck::new();
+        check
+            .vector(&self.position_world)
+            .vector(&self.velocity_world)
+            .vector(self.world_from_body.matrix())
+            .vector(&self.omega_body);
+        check.all_finite()
     }
     /// One Newton step of the polar decomposition, R ← R·(3I − RᵀR)/2, which squares the
     /// distance of R from SO(3).
@@ -181,8 +184,11 @@ impl Wrench {
 
     /// `true` when thrust and torque are finite.
     #[must_use]
+    #[inline]
     pub fn is_finite(&self) -> bool {
-        self.thrust.is_finite() && self.torque_body.iter().all(|c| c.is_finite())
+        let mut check = FiniteCheck::new();
+        check.scalar(self.thrust).vector(&self.torque_body);
+        check.all_finite()
     }
 }
 

@@ -69,7 +69,7 @@ impl<const N: usize> Tangent for SVector<f64, N> {
     }
     #[inline]
     fn is_finite(&self) -> bool {
-        self.iter().all(|v| v.is_finite())
+        crate::FiniteCheck::new().vector(self).all_finite()
     }
 }
 
@@ -81,7 +81,7 @@ impl<const N: usize> State for SVector<f64, N> {
     }
     #[inline]
     fn is_finite(&self) -> bool {
-        self.iter().all(|v| v.is_finite())
+        crate::FiniteCheck::new().vector(self).all_finite()
     }
 }
 

@@ -154,3 +154,44 @@ fn reference_sample_finiteness_catches_every_field_and_accepts_huge_values() {
         assert!(!bad.is_finite(), "{bad:?}");
     }
 }
+
+/// `FiniteCheck` agrees with `f64::is_finite` on every class of double, alone and mixed.
+#[test]
+fn finite_check_matches_is_finite_on_every_class() {
+    let values = [
+        0.0,
+        -0.0,
+        1.0,
+        -1.5,
+        f64::MIN_POSITIVE,
+        5e-324,
+        -5e-324,
+        f64::MAX,
+        f64::MIN,
+        f64::EPSILON,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+        -f64::NAN,
+        f64::from_bits(0x7ff0_0000_0000_0001), // signalling NaN
+        f64::from_bits(0xfff8_dead_beef_0000), // negative NaN with payload
+    ];
+    for &v in &values {
+        let mut check = crate::FiniteCheck::new();
+        assert_eq!(check.scalar(v).all_finite(), v.is_finite(), "{v:e}");
+        for &w in &values {
+            let mut pair = crate::FiniteCheck::new();
+            pair.scalar(v).scalar(w);
+            assert_eq!(
+                pair.all_finite(),
+                v.is_finite() && w.is_finite(),
+                "{v:e}, {w:e}"
+            );
+        }
+    }
+    let mut all = crate::FiniteCheck::new();
+    all.slice(&values[..10]);
+    assert!(all.all_finite());
+    all.slice(&values[10..11]);
+    assert!(!all.all_finite());
+}

@@ -1,5 +1,6 @@
-//! Criterion benchmarks of flat planning: one reference sample (`Reference::sample`, the
-//! flatness map up to r⁽⁶⁾ and ω̄⃛ with the heading strategy) for each primitive and for
+//! Criterion benchmarks of flat planning: one reference sample (`flat/sample`: the flatness map
+//! up to r⁽⁶⁾ and ω̄⃛ with the heading strategy; `flat/sample_snap`: up to ω̄̇, what the dynamic
+//! feedback and the baselines ask for) for each primitive and for
 //! minimum-snap paths through 10, 50 and 1000 waypoints (sampling must cost a binary search over
 //! the knots, not more); and minimum-snap planning through 10, 100 and 1000 waypoints, to show
 //! how planning grows (throughput in waypoints). Sample times are a seeded pool spread over each
@@ -9,7 +10,7 @@
 use std::hint::black_box;
 use std::time::Duration;
 
-use aerobat_core::{Reference, standard_gravity};
+use aerobat_core::{Reference, ReferenceOrder, standard_gravity};
 use aerobat_flat::{
     BarrelRoll, Circle, FigureEight, FlatReference, Heading, Hover, Line, MinSnap, PaperCycloid,
     PiecewisePolynomial, PositionTrajectory, TimeAllocation, Waypoint,
@@ -61,25 +62,27 @@ fn planned(n: usize) -> PiecewisePolynomial {
         .expect("a random walk with 1-2 m steps is well conditioned")
 }
 
-/// Times the sampling of `reference` at a seeded pool of instants in its span.
+/// Times the sampling of `reference` to `order` at a seeded pool of instants in its span.
 fn bench_sample<T: PositionTrajectory>(
     group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
     name: &str,
     reference: &FlatReference<T>,
+    order: ReferenceOrder,
 ) {
     let (start, end) = reference.time_span();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(17);
     let times: Vec<f64> = (0..POOL).map(|_| rng.random_range(start..end)).collect();
     for &t in &times {
-        reference
-            .sample(t)
+        let r = reference
+            .sample_to_order(t, order)
             .unwrap_or_else(|e| panic!("{name} is regular at t = {t}: {e}"));
+        assert!(r.order >= order);
     }
     let mut i = 0usize;
     group.bench_function(name, |b| {
         b.iter(|| {
             i = (i + 1) & (POOL - 1);
-            reference.sample(black_box(times[i]))
+            reference.sample_to_order(black_box(times[i]), order)
         });
     });
 }
@@ -89,35 +92,22 @@ fn bench_samples(c: &mut Criterion) {
     let fixed = Heading::Fixed {
         direction_world: Vector3::x(),
     };
-    let mut group = c.benchmark_group("flat/sample");
-    let hover = FlatReference::new(Hover::new(Vector3::new(0.0, 0.0, 1.0)), fixed, g);
-    bench_sample(&mut group, "hover", &hover.expect("valid hover"));
+    let hover =
+        FlatReference::new(Hover::new(Vector3::new(0.0, 0.0, 1.0)), fixed, g).expect("valid hover");
     let line = Line::new(Vector3::zeros(), Vector3::new(3.0, 1.0, 1.0), 0.0, 4.0)
-        .and_then(|l| FlatReference::new(l, fixed, g));
-    bench_sample(&mut group, "line", &line.expect("valid line"));
+        .and_then(|l| FlatReference::new(l, fixed, g))
+        .expect("valid line");
     let circle = Circle::horizontal(Vector3::new(0.0, 0.0, 1.0), 1.0, 2.0)
-        .and_then(|c| FlatReference::new(c, Heading::Velocity, g));
-    bench_sample(&mut group, "circle", &circle.expect("valid circle"));
-    let vertical_loop = FlatReference::new(Circle::default_vertical_loop(), Heading::Velocity, g);
-    bench_sample(
-        &mut group,
-        "vertical_loop",
-        &vertical_loop.expect("valid loop"),
-    );
-    let roll = FlatReference::new(BarrelRoll::default(), Heading::Velocity, g);
-    bench_sample(&mut group, "barrel_roll", &roll.expect("valid barrel roll"));
-    let eight = FlatReference::new(FigureEight::default(), Heading::Velocity, g);
-    bench_sample(
-        &mut group,
-        "figure_eight",
-        &eight.expect("valid figure-eight"),
-    );
-    let cycloid = FlatReference::new(PaperCycloid::default(), Heading::Velocity, g);
-    bench_sample(
-        &mut group,
-        "paper_cycloid",
-        &cycloid.expect("valid cycloid"),
-    );
+        .and_then(|c| FlatReference::new(c, Heading::Velocity, g))
+        .expect("valid circle");
+    let vertical_loop = FlatReference::new(Circle::default_vertical_loop(), Heading::Velocity, g)
+        .expect("valid loop");
+    let roll =
+        FlatReference::new(BarrelRoll::default(), Heading::Velocity, g).expect("valid barrel roll");
+    let eight = FlatReference::new(FigureEight::default(), Heading::Velocity, g)
+        .expect("valid figure-eight");
+    let cycloid =
+        FlatReference::new(PaperCycloid::default(), Heading::Velocity, g).expect("valid cycloid");
     let minimal = FlatReference::new(
         PaperCycloid::default(),
         Heading::MinimalRotation {
@@ -125,21 +115,41 @@ fn bench_samples(c: &mut Criterion) {
             span: None,
         },
         g,
-    );
-    bench_sample(
-        &mut group,
-        "paper_cycloid_minimal_rotation",
-        &minimal.expect("valid cycloid with minimal-rotation heading"),
-    );
-    for n in [10, 50, 1000] {
-        let reference = FlatReference::new(planned(n), fixed, g);
-        bench_sample(
-            &mut group,
-            &format!("min_snap_{n}"),
-            &reference.expect("valid min-snap reference"),
-        );
+    )
+    .expect("valid cycloid with minimal-rotation heading");
+    let min_snaps: Vec<(usize, FlatReference<PiecewisePolynomial>)> = [10, 50, 1000]
+        .into_iter()
+        .map(|n| {
+            let reference = FlatReference::new(planned(n), fixed, g);
+            (n, reference.expect("valid min-snap reference"))
+        })
+        .collect();
+    for (group_name, order) in [
+        ("flat/sample", ReferenceOrder::Full),
+        ("flat/sample_snap", ReferenceOrder::Snap),
+    ] {
+        let mut group = c.benchmark_group(group_name);
+        bench_sample(&mut group, "hover", &hover, order);
+        bench_sample(&mut group, "line", &line, order);
+        bench_sample(&mut group, "circle", &circle, order);
+        bench_sample(&mut group, "vertical_loop", &vertical_loop, order);
+        bench_sample(&mut group, "barrel_roll", &roll, order);
+        bench_sample(&mut group, "figure_eight", &eight, order);
+        bench_sample(&mut group, "paper_cycloid", &cycloid, order);
+        if order == ReferenceOrder::Full {
+            // The minimal-rotation heading always samples in full.
+            bench_sample(
+                &mut group,
+                "paper_cycloid_minimal_rotation",
+                &minimal,
+                order,
+            );
+        }
+        for (n, reference) in &min_snaps {
+            bench_sample(&mut group, &format!("min_snap_{n}"), reference, order);
+        }
+        group.finish();
     }
-    group.finish();
 }
 
 fn bench_plan(c: &mut Criterion) {

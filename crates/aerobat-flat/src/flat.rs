@@ -3,7 +3,7 @@
 //! [`Reference`] that allocates nothing when sampled and reports free fall and undefined
 //! headings as typed errors with their instant and margin.
 
-use aerobat_core::{Reference, ReferenceError, ReferenceSample};
+use aerobat_core::{FiniteCheck, Reference, ReferenceError, ReferenceOrder, ReferenceSample};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 use crate::heading::{Heading, TransportTable, columns_from_normal};
@@ -239,16 +239,55 @@ impl<T: PositionTrajectory> FlatReference<T> {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn sample_with_margins(&self, t: f64) -> Result<FlatSample, ReferenceError> {
+        self.sample_jets::<5, 4>(t)
+    }
+
+    /// The sample at `t`, complete at least up to `order`, with its margins: at
+    /// [`ReferenceOrder::Snap`] the flatness map carries ē_z to its second derivative instead of
+    /// its fourth (ω̄̈_R and ω̄⃛_R are left zero; the position jet is always complete). The
+    /// minimal-rotation heading always returns the full sample (its cost is the transport).
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_core::{ReferenceOrder, standard_gravity};
+    /// use aerobat_flat::{FlatReference, Heading, PaperCycloid};
+    /// use approx::assert_relative_eq;
+    /// let r = FlatReference::new(PaperCycloid::default(), Heading::Velocity, standard_gravity())?;
+    /// let snap = r.sample_with_margins_to_order(1.0, ReferenceOrder::Snap)?.reference;
+    /// let full = r.sample_with_margins(1.0)?.reference;
+    /// assert_eq!(snap.order, ReferenceOrder::Snap);
+    /// assert_relative_eq!(snap.omega_derivatives[1], full.omega_derivatives[1], epsilon = 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn sample_with_margins_to_order(
+        &self,
+        t: f64,
+        order: ReferenceOrder,
+    ) -> Result<FlatSample, ReferenceError> {
+        match (order, &self.state) {
+            (ReferenceOrder::Snap, HeadingState::Velocity | HeadingState::Fixed(_)) => {
+                self.sample_jets::<3, 2>(t)
+            }
+            _ => self.sample_jets::<5, 4>(t),
+        }
+    }
+
+    /// The sample with the thrust-axis jet to order N − 1 (N = 5: full, N = 3: snap) and
+    /// M = N − 1 angular-velocity derivatives.
+    #[inline(always)]
+    fn sample_jets<const N: usize, const M: usize>(
+        &self,
+        t: f64,
+    ) -> Result<FlatSample, ReferenceError> {
+        const { assert!(M + 1 == N && N <= 5) };
         if !t.is_finite() {
             return Err(ReferenceError::NonFinite { t });
         }
         let jet = self.trajectory.position_jet(t);
-        // Branch-free finiteness check: x·0 is 0 for finite x and NaN otherwise.
-        let poison: f64 = jet.iter().map(|v| v.x * 0.0 + v.y * 0.0 + v.z * 0.0).sum();
-        if poison != 0.0 {
+        if !FiniteCheck::new().vectors(&jet).all_finite() {
             return Err(ReferenceError::NonFinite { t });
         }
-        let (axis, norm) = thrust_axis::<5>(
+        let (axis, norm) = thrust_axis::<N>(
             &jet,
             &self.gravity_world,
             self.thresholds.free_fall_margin,
@@ -260,19 +299,21 @@ impl<T: PositionTrajectory> FlatReference<T> {
             strategy,
             margin,
         };
-        // The column jets of R_R: ē_x to order 3, ē_y to order 4, and ē_z (= the thrust axis
-        // except for the minimal-rotation heading, whose frame jet is used as computed).
+        // The column jets of R_R: ē_x to order N − 2, ē_y to order N − 1, and ē_z (= the thrust
+        // axis except for the minimal-rotation heading, whose frame jet is used as computed).
         let (ex, ey, ez_minimal, heading_margin) = match &self.state {
             HeadingState::Velocity => {
-                let mut c = [Vector3::zeros(); 5];
-                c.copy_from_slice(&jet[1..6]);
-                let (ex, ey, m) =
-                    columns_from_normal(&axis, &cross(&axis, &c), self.thresholds.heading_margin)
-                        .map_err(undefined)?;
+                let c: [Vector3<f64>; N] = core::array::from_fn(|k| jet[k + 1]);
+                let (ex, ey, m) = columns_from_normal::<N, M>(
+                    &axis,
+                    &cross(&axis, &c),
+                    self.thresholds.heading_margin,
+                )
+                .map_err(undefined)?;
                 (ex, ey, None, Some(m))
             }
             HeadingState::Fixed(h) => {
-                let (ex, ey, m) = columns_from_normal(
+                let (ex, ey, m) = columns_from_normal::<N, M>(
                     &axis,
                     &cross_constant(&axis, h),
                     self.thresholds.heading_margin,
@@ -286,39 +327,51 @@ impl<T: PositionTrajectory> FlatReference<T> {
                     thrust_axis::<2>(&j, &self.gravity_world, self.thresholds.free_fall_margin, s)
                         .map(|(u, n)| (u, n[0]))
                 };
+                // The transport needs the axis to order 4 whatever N is.
+                let axis5: [Vector3<f64>; 5] = if N == 5 {
+                    core::array::from_fn(|k| axis[k])
+                } else {
+                    thrust_axis::<5>(
+                        &jet,
+                        &self.gravity_world,
+                        self.thresholds.free_fall_margin,
+                        t,
+                    )?
+                    .0
+                };
                 let f = table
-                    .frame_jet(&axis_at, t, &axis)
+                    .frame_jet(&axis_at, t, &axis5)
                     .ok_or_else(|| undefined(0.0))?;
-                let column = |j: usize| f.map(|m| m.column(j).into_owned());
-                let ex = column(0);
-                (
-                    [ex[0], ex[1], ex[2], ex[3]],
-                    column(1),
-                    Some(column(2)),
-                    None,
-                )
+                let ex: [Vector3<f64>; M] = core::array::from_fn(|k| f[k].column(0).into_owned());
+                let ey: [Vector3<f64>; N] = core::array::from_fn(|k| f[k].column(1).into_owned());
+                let ez: [Vector3<f64>; N] = core::array::from_fn(|k| f[k].column(2).into_owned());
+                (ex, ey, Some(ez), None)
             }
         };
         let ez = ez_minimal.as_ref().unwrap_or(&axis);
-        let w = angular_velocity_from_columns(&ex, &ey, ez);
+        let w = angular_velocity_from_columns::<N, M>(&ex, &ey, ez);
         let frame = Matrix3::from_columns(&[ex[0], ey[0], ez[0]]);
+        let mut omega_derivatives = [Vector3::zeros(); 4];
+        omega_derivatives[..M].copy_from_slice(&w);
         let reference = ReferenceSample {
             t,
             position_derivatives: jet,
             world_from_reference: Rotation3::from_matrix_unchecked(frame),
-            omega_derivatives: [w[0], w[1], w[2], w[3]],
+            omega_derivatives,
             specific_thrust: [norm[0], norm[1], norm[2]],
             gravity_world: self.gravity_world,
+            order: if N == 5 {
+                ReferenceOrder::Full
+            } else {
+                ReferenceOrder::Snap
+            },
         };
         // The position jet, t and gravity are finite (checked above and at construction); the
         // rest is checked branch-free as the jet was (this is `ReferenceSample::is_finite`
         // restricted to the computed entries).
-        let poison = frame.iter().map(|c| c * 0.0).sum::<f64>()
-            + w.iter()
-                .map(|v| v.x * 0.0 + v.y * 0.0 + v.z * 0.0)
-                .sum::<f64>()
-            + (norm[0] * 0.0 + norm[1] * 0.0 + norm[2] * 0.0);
-        if poison != 0.0 {
+        let mut check = FiniteCheck::new();
+        check.vector(&frame).vectors(&w).slice(&norm[..3]);
+        if !check.all_finite() {
             return Err(ReferenceError::NonFinite { t });
         }
         Ok(FlatSample {
@@ -333,5 +386,15 @@ impl<T: PositionTrajectory> Reference for FlatReference<T> {
     #[inline]
     fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
         self.sample_with_margins(t).map(|s| s.reference)
+    }
+
+    #[inline]
+    fn sample_to_order(
+        &self,
+        t: f64,
+        order: ReferenceOrder,
+    ) -> Result<ReferenceSample, ReferenceError> {
+        self.sample_with_margins_to_order(t, order)
+            .map(|s| s.reference)
     }
 }

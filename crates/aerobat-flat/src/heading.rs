@@ -75,25 +75,28 @@ pub(crate) fn frame_from_direction(
     Ok((jet::from_columns(&ex, &ey, axis), margin))
 }
 
-/// The column jets ē_x..ē_x⁽³⁾, ē_y..ē_y⁽⁴⁾ of a rotation jet and its heading margin.
-pub(crate) type FrameColumns = ([Vector3<f64>; 4], [Vector3<f64>; 5], f64);
+/// The column jets ē_x..ē_x⁽ᴹ⁻¹⁾, ē_y..ē_y⁽ᴺ⁻¹⁾ (M = N − 1) of a rotation jet and its heading
+/// margin.
+pub(crate) type FrameColumns<const N: usize, const M: usize> =
+    ([Vector3<f64>; M], [Vector3<f64>; N], f64);
 
-/// The column jets ē_x = ē_y × ē_z (to order 3) and ē_y = normalize(y) (to order 4) from the jet of y = ē_z × c (the
-/// caller computes it, cheaply for a constant c), with the margin ‖y‖; `Err(margin)` when the
-/// margin is below `threshold`.
+/// The column jets ē_x = ē_y × ē_z (to order N − 2, all the angular-velocity jet needs) and
+/// ē_y = normalize(y) (to order N − 1) from the jet of y = ē_z × c (the caller computes it,
+/// cheaply for a constant c), with the margin ‖y‖; `Err(margin)` when the margin is below
+/// `threshold`. `M` must be `N − 1`.
 #[inline(always)]
-pub(crate) fn columns_from_normal(
-    axis: &[Vector3<f64>; 5],
-    y: &[Vector3<f64>; 5],
+pub(crate) fn columns_from_normal<const N: usize, const M: usize>(
+    axis: &[Vector3<f64>; N],
+    y: &[Vector3<f64>; N],
     threshold: f64,
-) -> Result<FrameColumns, f64> {
+) -> Result<FrameColumns<N, M>, f64> {
+    const { assert!(M + 1 == N, "ē_x is needed to one order less than ē_y") };
     let margin = y[0].norm();
     if !(margin >= threshold) {
         return Err(margin);
     }
     let (ey, _) = normalize(y);
-    // ē_x to order 3 is all that the angular-velocity jet needs.
-    let first = |v: &[Vector3<f64>; 5]| -> [Vector3<f64>; 4] { [v[0], v[1], v[2], v[3]] };
+    let first = |v: &[Vector3<f64>; N]| -> [Vector3<f64>; M] { core::array::from_fn(|k| v[k]) };
     let ex = cross(&first(&ey), &first(axis));
     Ok((ex, ey, margin))
 }

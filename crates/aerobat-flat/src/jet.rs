@@ -213,34 +213,36 @@ pub(crate) fn angular_velocity<const N: usize>(r: &[Matrix3<f64>; N]) -> [Vector
     w
 }
 
-/// The jet ω, ω̇, ω̈, ω⃛ of ω = vee(Rᵀ Ṙ) (body coordinates) from the column jets of
-/// R = [e_x e_y e_z] (e_x to order 3, e_y and e_z to order 4), without matrix products:
-/// (Rᵀ Ṙ)ᵢⱼ = eᵢ·ėⱼ, so ω = (e_z·ė_y, e_x·ė_z, e_y·ė_x) with e_y·ė_x = −e_x·ė_y, and by Leibniz
-/// ω⁽ᵏ⁾ = Σ_{i=0}^{k} C(k,i) (e_z⁽ⁱ⁾·e_y⁽ᵏ⁻ⁱ⁺¹⁾, e_x⁽ⁱ⁾·e_z⁽ᵏ⁻ⁱ⁺¹⁾, −e_x⁽ⁱ⁾·e_y⁽ᵏ⁻ⁱ⁺¹⁾).
+/// The jet ω..ω⁽ᴹ⁻¹⁾ of ω = vee(Rᵀ Ṙ) (body coordinates) from the column jets of
+/// R = [e_x e_y e_z] (e_x to order M − 1, e_y and e_z to order N − 1 = M), without matrix
+/// products: (Rᵀ Ṙ)ᵢⱼ = eᵢ·ėⱼ, so ω = (e_z·ė_y, e_x·ė_z, e_y·ė_x) with e_y·ė_x = −e_x·ė_y, and
+/// by Leibniz ω⁽ᵏ⁾ = Σ_{i=0}^{k} C(k,i) (e_z⁽ⁱ⁾·e_y⁽ᵏ⁻ⁱ⁺¹⁾, e_x⁽ⁱ⁾·e_z⁽ᵏ⁻ⁱ⁺¹⁾, −e_x⁽ⁱ⁾·e_y⁽ᵏ⁻ⁱ⁺¹⁾).
 ///
 /// Equal to [`angular_velocity`] of the matrix jet to rounding (both use RᵀR = I).
 #[inline(always)]
-pub(crate) fn angular_velocity_from_columns(
-    x: &[Vector3<f64>; 4],
-    y: &[Vector3<f64>; 5],
-    z: &[Vector3<f64>; 5],
-) -> [Vector3<f64>; 4] {
-    // (a·ḃ)⁽ᵏ⁾ = Σ C(k,i) a⁽ⁱ⁾·b⁽ᵏ⁻ⁱ⁺¹⁾ for k = 0..=3, unrolled (a is needed to order 3 only).
-    let leibniz = |a: &[Vector3<f64>], b: &[Vector3<f64>; 5]| -> [f64; 4] {
-        [
-            a[0].dot(&b[1]),
-            a[0].dot(&b[2]) + a[1].dot(&b[1]),
-            a[0].dot(&b[3]) + 2.0 * a[1].dot(&b[2]) + a[2].dot(&b[1]),
-            a[0].dot(&b[4]) + 3.0 * (a[1].dot(&b[3]) + a[2].dot(&b[2])) + a[3].dot(&b[1]),
-        ]
+pub(crate) fn angular_velocity_from_columns<const N: usize, const M: usize>(
+    x: &[Vector3<f64>; M],
+    y: &[Vector3<f64>; N],
+    z: &[Vector3<f64>; N],
+) -> [Vector3<f64>; M] {
+    const {
+        assert!(
+            M + 1 == N,
+            "the columns are needed to one order more than ω"
+        )
     };
-    let (wx, wy, wz) = (leibniz(z, y), leibniz(x, z), leibniz(x, y));
-    [
-        Vector3::new(wx[0], wy[0], -wz[0]),
-        Vector3::new(wx[1], wy[1], -wz[1]),
-        Vector3::new(wx[2], wy[2], -wz[2]),
-        Vector3::new(wx[3], wy[3], -wz[3]),
-    ]
+    let mut w = [Vector3::zeros(); M];
+    for (k, wk) in w.iter_mut().enumerate() {
+        let (mut wx, mut wy, mut wz) = (0.0, 0.0, 0.0);
+        for i in 0..=k {
+            let c = BINOM[k][i];
+            wx += c * z[i].dot(&y[k - i + 1]);
+            wy += c * x[i].dot(&z[k - i + 1]);
+            wz += c * x[i].dot(&y[k - i + 1]);
+        }
+        *wk = Vector3::new(wx, wy, -wz);
+    }
+    w
 }
 
 /// The cross product of a vector jet with a constant vector: (a × h)⁽ᵏ⁾ = a⁽ᵏ⁾ × h.

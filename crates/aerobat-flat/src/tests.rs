@@ -4,7 +4,9 @@
 //! upside down, free fall and undefined headings reported with their instant, and a counting
 //! allocator showing that sampling allocates nothing.
 
-use aerobat_core::{Reference, ReferenceError, RigidBodyParams, Wrench, standard_gravity};
+use aerobat_core::{
+    Reference, ReferenceError, ReferenceOrder, RigidBodyParams, Wrench, standard_gravity,
+};
 use aerobat_so3::hat;
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use rand::{Rng, SeedableRng};
@@ -1288,10 +1290,12 @@ fn oracle_sample<T: PositionTrajectory>(
         omega_derivatives: [w[0], w[1], w[2], w[3]],
         specific_thrust: [norm[0], norm[1], norm[2]],
         gravity_world: g,
+        order: ReferenceOrder::Full,
     }
 }
 
-/// Compares the optimized sampling with [`oracle_sample`] (relative to each quantity's scale).
+/// Compares the optimized sampling, full and snap order, with [`oracle_sample`] (relative to
+/// each quantity's scale); the snap sample has the orders it promises and zeros above.
 fn check_against_oracle<T: PositionTrajectory + Clone>(
     name: &str,
     trajectory: &T,
@@ -1329,6 +1333,31 @@ fn check_against_oracle<T: PositionTrajectory + Clone>(
             &Vector3::from(fast.specific_thrust),
             &Vector3::from(slow.specific_thrust),
             "specific thrust",
+            t,
+        );
+        let snap = reference
+            .sample_to_order(t, ReferenceOrder::Snap)
+            .expect("regular");
+        assert_eq!(
+            (fast.order, snap.order),
+            (ReferenceOrder::Full, ReferenceOrder::Snap)
+        );
+        assert_eq!(snap.position_derivatives, slow.position_derivatives);
+        let dr = snap.world_from_reference.matrix() - slow.world_from_reference.matrix();
+        assert!(dr.norm() <= 1e-14, "{name} snap R at {t}: {dr}");
+        for k in 0..2 {
+            let scale = slow.omega_derivatives[k].norm();
+            let err = (snap.omega_derivatives[k] - slow.omega_derivatives[k]).norm();
+            assert!(
+                err <= 1e-13 * (1.0 + scale),
+                "{name} snap omega order {k} at {t}: {err}"
+            );
+        }
+        assert_eq!(snap.omega_derivatives[2..], [Vector3::zeros(); 2]);
+        close(
+            &Vector3::from(snap.specific_thrust),
+            &Vector3::from(slow.specific_thrust),
+            "snap specific thrust",
             t,
         );
     }

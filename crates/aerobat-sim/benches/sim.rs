@@ -6,7 +6,8 @@
 //! comparison of docs/performance.md times); and a 1000-run Monte Carlo campaign on 1 and 2
 //! threads (throughput in drone-steps).
 //!
-//! The scenario matches docs/peer/rotorpy_flight.py: the reference vehicle (0.8 kg, "+" layout,
+//! The harness samples the reference to the law's `Controller::reference_order`, as
+//! `Simulation` does. The scenario matches docs/peer/rotorpy_flight.py: the reference vehicle (0.8 kg, "+" layout,
 //! unlimited rotors) tracking a horizontal circle of radius 1 m at 0.2 Hz about (0, 0, 1) m with a
 //! fixed heading, starting at rest at the circle's first point. The harness is generic over the
 //! controller: the moving-frame laws and the baselines (Lee, inertial, Euler; default gains) get
@@ -99,6 +100,8 @@ where
 {
     let plant = Quadrotor::reference();
     let reference = circle();
+    // Sampled to the law's order, as `Simulation` does.
+    let order = controller.reference_order();
 
     // Sampled-data step: the state advances along the flight from one iteration to the next.
     {
@@ -109,7 +112,9 @@ where
         let mut group = c.benchmark_group("sim/step_sampled");
         group.bench_function(name, |b| {
             b.iter(|| {
-                let r = reference.sample(t).expect("regular reference");
+                let r = reference
+                    .sample_to_order(t, order)
+                    .expect("regular reference");
                 let out = controller
                     .evaluate(t, &plant.rigid_body(&x), &z, &r)
                     .expect("regular evaluation");
@@ -133,7 +138,9 @@ where
         group.bench_function(name, |b| {
             b.iter(|| {
                 state = rk4_step(&state, t, DT, |ts, (x, z)| {
-                    let r = reference.sample(ts).expect("regular reference");
+                    let r = reference
+                        .sample_to_order(ts, order)
+                        .expect("regular reference");
                     let out = controller
                         .evaluate(ts, &plant.rigid_body(x), z, &r)
                         .expect("regular evaluation");

@@ -13,7 +13,19 @@
 //!   the plant receives, trapezoidal rule;
 //! - margins and α are from every row; `peak_rotor_force` = max over rows and rotors of Fᵢ.
 
-use crate::trace::TraceRow;
+use aerobat_core::{Diagnostics, Wrench};
+
+use crate::trace::{TraceRow, TrueError};
+
+/// What the metrics read of one instant (the fields of a [`TraceRow`] they use).
+pub(crate) struct StepValues<'a> {
+    pub(crate) t: f64,
+    pub(crate) error: &'a TrueError,
+    pub(crate) wrench: &'a Wrench,
+    pub(crate) rotor_forces: &'a [f64; 4],
+    pub(crate) saturation: f64,
+    pub(crate) diagnostics: &'a Diagnostics,
+}
 
 /// The metrics of one run (or of the part of it before a failure).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -123,32 +135,54 @@ impl MetricsAccumulator {
 
     /// Takes the next row (rows in time order).
     pub fn record(&mut self, row: &TraceRow) {
+        let error = TrueError {
+            position_error_world: row.position_error_world,
+            position_error_reference: row.position_error_reference,
+            tilt_angle: row.tilt_angle,
+            twist_angle: row.twist_angle,
+            thrust_axis_alignment: row.thrust_axis_alignment,
+        };
+        self.record_step(&StepValues {
+            t: row.t,
+            error: &error,
+            wrench: &row.wrench_cmd,
+            rotor_forces: &row.rotor_forces,
+            saturation: row.saturation,
+            diagnostics: &row.diagnostics,
+        });
+    }
+
+    /// [`MetricsAccumulator::record`] from the values a row would be built from.
+    #[inline]
+    pub(crate) fn record_step(&mut self, step: &StepValues<'_>) {
         let m = &mut self.metrics;
-        let error = row.position_error_world.norm();
+        let error = step.error.position_error_world.norm();
         let error_sq = error * error;
-        let thrust_sq = row.wrench_cmd.thrust * row.wrench_cmd.thrust;
-        let torque_sq = row.wrench_cmd.torque_body.norm_squared();
-        let saturated = row.saturation > 0.0;
+        let thrust_sq = step.wrench.thrust * step.wrench.thrust;
+        let torque_sq = step.wrench.torque_body.norm_squared();
+        let saturated = step.saturation > 0.0;
         if m.rows == 0 {
-            m.t_start = row.t;
+            m.t_start = step.t;
         }
         m.rows += 1;
-        m.t_end = row.t;
+        m.t_end = step.t;
         m.max_position_error = m.max_position_error.max(error);
         m.final_position_error = error;
-        let twist = row.twist_angle.abs();
+        let twist = step.error.twist_angle.abs();
         m.max_twist_error = m.max_twist_error.max(twist);
         m.final_twist_error = twist;
-        m.max_tilt_angle = m.max_tilt_angle.max(row.tilt_angle);
-        m.min_free_fall_margin = m.min_free_fall_margin.min(row.diagnostics.free_fall_margin);
+        m.max_tilt_angle = m.max_tilt_angle.max(step.error.tilt_angle);
+        m.min_free_fall_margin = m
+            .min_free_fall_margin
+            .min(step.diagnostics.free_fall_margin);
         m.min_singularity_margin = m
             .min_singularity_margin
-            .min(row.diagnostics.singularity_margin);
-        for f in row.rotor_forces {
+            .min(step.diagnostics.singularity_margin);
+        for &f in step.rotor_forces {
             m.peak_rotor_force = m.peak_rotor_force.max(f);
         }
         if let Some(p) = self.previous {
-            let h = row.t - p.t;
+            let h = step.t - p.t;
             self.error_sq_integral += 0.5 * h * (p.error_sq + error_sq);
             m.thrust_effort += 0.5 * h * (p.thrust_sq + thrust_sq);
             m.torque_effort += 0.5 * h * (p.torque_sq + torque_sq);
@@ -157,12 +191,12 @@ impl MetricsAccumulator {
             }
         }
         if error < m.settling_threshold {
-            self.settled_since.get_or_insert(row.t);
+            self.settled_since.get_or_insert(step.t);
         } else {
             self.settled_since = None;
         }
         self.previous = Some(Previous {
-            t: row.t,
+            t: step.t,
             error_sq,
             thrust_sq,
             torque_sq,

@@ -17,6 +17,9 @@
 //! integrators that override it). Between control instants rows carry the held wrench and the
 //! diagnostics of the last evaluation.
 //!
+//! The reference is sampled to the controller's [`Controller::reference_order`] (the dynamic
+//! feedback and the baselines need r_R⁽⁴⁾ and ω̄̇_R, not the full jet).
+//!
 //! Start: r₀ = reference(t0), z₀ = the given controller state or
 //! `controller.initial_state(t0, x₀, r₀)`, the plant state `plant.initial_state(x₀, w₀)` with w₀
 //! the wrench of a first controller evaluation.
@@ -30,8 +33,8 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 
 use crate::config::SimConfig;
 use crate::error::SimError;
-use crate::metrics::{Metrics, MetricsAccumulator};
-use crate::trace::{Decimate, TraceRow, TraceSink};
+use crate::metrics::{Metrics, MetricsAccumulator, StepValues};
+use crate::trace::{Decimate, TraceRow, TraceSink, TrueError, actuation_and_diagnostics_finite};
 
 /// The outcome of a run: whether it completed, how far it got, and its metrics. The trace is in
 /// the sink the run was given, up to the instant it stopped.
@@ -148,12 +151,13 @@ struct Start<P: Plant, C: Controller> {
 struct Recorder<S> {
     sink: S,
     metrics: MetricsAccumulator,
-    last: Option<TraceRow>,
+    /// Time and true rigid-body state of the last recorded instant.
+    last: Option<(f64, RigidBodyState)>,
     steps: usize,
 }
 
 impl<S: TraceSink> Recorder<S> {
-    /// Builds, checks and records the row at `t`.
+    /// Checks and records the instant `t`: its metrics always, its row when the sink keeps rows.
     fn record<P: Plant>(
         &mut self,
         plant: &P,
@@ -165,17 +169,28 @@ impl<S: TraceSink> Recorder<S> {
     ) -> Result<(), SimError> {
         let rb = plant.rigid_body(x);
         let actuation = plant.actuation(t, x, wrench);
-        let row = TraceRow::new(t, &rb, r, wrench, &actuation, diagnostics);
-        if !row.is_finite() {
+        // The state, the reference and the wrench were checked where they arose.
+        if !actuation_and_diagnostics_finite(&actuation, diagnostics) {
             return Err(SimError::NonFinite {
                 t,
                 stage_t: t,
                 what: "trace row (actuation or diagnostics)",
             });
         }
-        self.sink.record(&row)?;
-        self.metrics.record(&row);
-        self.last = Some(row);
+        let error = TrueError::new(&rb, r);
+        self.metrics.record_step(&StepValues {
+            t,
+            error: &error,
+            wrench,
+            rotor_forces: &actuation.rotor_forces,
+            saturation: actuation.saturation,
+            diagnostics,
+        });
+        if self.sink.keeps_rows() {
+            let row = TraceRow::from_error(t, &rb, r, &error, wrench, &actuation, diagnostics);
+            self.sink.record(&row)?;
+        }
+        self.last = Some((t, rb));
         Ok(())
     }
 }
@@ -260,12 +275,10 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
         }
         RunReport {
             result,
-            t_end: recorder.last.map_or(self.config.t0, |row| row.t),
+            t_end: recorder.last.map_or(self.config.t0, |(t, _)| t),
             steps: recorder.steps,
             metrics: recorder.metrics.finish(),
-            final_rigid_body: recorder
-                .last
-                .map_or(self.initial_rigid_body, |row| row.rigid_body),
+            final_rigid_body: recorder.last.map_or(self.initial_rigid_body, |(_, rb)| rb),
         }
     }
 
@@ -279,10 +292,11 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
         (rows, report)
     }
 
+    /// The reference at `stage_t`, to the order the controller needs.
     fn sample(&self, t: f64, stage_t: f64) -> Result<ReferenceSample, SimError> {
         let r = self
             .reference
-            .sample(stage_t)
+            .sample_to_order(stage_t, self.controller.reference_order())
             .map_err(|source| SimError::Reference { t, stage_t, source })?;
         if r.is_finite() {
             Ok(r)

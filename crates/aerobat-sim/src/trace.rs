@@ -16,7 +16,7 @@
 
 use std::io::Write;
 
-use aerobat_core::{Actuation, Diagnostics, ReferenceSample, RigidBodyState, Wrench};
+use aerobat_core::{Actuation, Diagnostics, FiniteCheck, ReferenceSample, RigidBodyState, Wrench};
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 
 use crate::error::SimError;
@@ -104,6 +104,61 @@ pub struct TraceRow {
     pub diagnostics: Diagnostics,
 }
 
+/// The ground-truth errors of an instant, from the true state and the reference: d = r − r_R,
+/// d̄ = R_Rᵀ d, and from D = R_Rᵀ R the tilt α = atan2(‖(D_zˣ, D_zʸ)‖, D_zᶻ), the twist δ of
+/// D = P·Δ (0 where undefined) and D_zᶻ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct TrueError {
+    pub(crate) position_error_world: Vector3<f64>,
+    pub(crate) position_error_reference: Vector3<f64>,
+    pub(crate) tilt_angle: f64,
+    pub(crate) twist_angle: f64,
+    pub(crate) thrust_axis_alignment: f64,
+}
+
+impl TrueError {
+    #[inline]
+    pub(crate) fn new(rigid_body: &RigidBodyState, reference: &ReferenceSample) -> Self {
+        let world_from_reference = &reference.world_from_reference;
+        let position_error_world = rigid_body.position_world - reference.position();
+        let position_error_reference =
+            world_from_reference.inverse_transform_vector(&position_error_world);
+        let d = world_from_reference.inverse() * rigid_body.world_from_body;
+        let dm = d.matrix();
+        let tilt_angle = f64::atan2(dm[(0, 2)].hypot(dm[(1, 2)]), dm[(2, 2)]);
+        let twist_angle = aerobat_so3::TiltTwist::from_rotation(&d).map_or(0.0, |tt| tt.twist());
+        Self {
+            position_error_world,
+            position_error_reference,
+            tilt_angle,
+            twist_angle,
+            thrust_axis_alignment: dm[(2, 2)],
+        }
+    }
+}
+
+/// `true` when the actuation and the diagnostics are finite — with a finite state, reference
+/// and wrench (which the simulator checks where they arise) every column of the row is then
+/// finite.
+#[inline]
+pub(crate) fn actuation_and_diagnostics_finite(a: &Actuation, d: &Diagnostics) -> bool {
+    let mut check = FiniteCheck::new();
+    check
+        .slice(&a.rotor_forces)
+        .scalar(a.saturation)
+        .scalar(a.wrench.thrust)
+        .vector(&a.wrench.torque_body)
+        .slice(&[
+            d.tilt_angle,
+            d.twist_angle,
+            d.thrust_axis_alignment,
+            d.free_fall_margin,
+            d.singularity_margin,
+        ])
+        .vector(&d.position_error_reference);
+    check.all_finite()
+}
+
 impl TraceRow {
     /// A row from the true state, the reference sample, the wrench the plant receives, what the
     /// actuators apply and the controller's diagnostics; d, d̄, α, δ and D_zᶻ are computed here.
@@ -129,24 +184,39 @@ impl TraceRow {
         actuation: &Actuation,
         diagnostics: &Diagnostics,
     ) -> Self {
-        let world_from_reference = reference.world_from_reference;
-        let position_error_world = rigid_body.position_world - reference.position();
-        let position_error_reference =
-            world_from_reference.inverse_transform_vector(&position_error_world);
-        let d = world_from_reference.inverse() * rigid_body.world_from_body;
-        let dm = d.matrix();
-        let tilt_angle = f64::atan2(dm[(0, 2)].hypot(dm[(1, 2)]), dm[(2, 2)]);
-        let twist_angle = aerobat_so3::TiltTwist::from_rotation(&d).map_or(0.0, |tt| tt.twist());
+        let error = TrueError::new(rigid_body, reference);
+        Self::from_error(
+            t,
+            rigid_body,
+            reference,
+            &error,
+            wrench_cmd,
+            actuation,
+            diagnostics,
+        )
+    }
+
+    /// [`TraceRow::new`] with the true errors already computed (the simulator computes them
+    /// once per step for the metrics, and builds the row only when the sink keeps rows).
+    pub(crate) fn from_error(
+        t: f64,
+        rigid_body: &RigidBodyState,
+        reference: &ReferenceSample,
+        error: &TrueError,
+        wrench_cmd: &Wrench,
+        actuation: &Actuation,
+        diagnostics: &Diagnostics,
+    ) -> Self {
         Self {
             t,
             rigid_body: *rigid_body,
             position_reference_world: *reference.position(),
-            world_from_reference,
-            position_error_world,
-            position_error_reference,
-            tilt_angle,
-            twist_angle,
-            thrust_axis_alignment: dm[(2, 2)],
+            world_from_reference: reference.world_from_reference,
+            position_error_world: error.position_error_world,
+            position_error_reference: error.position_error_reference,
+            tilt_angle: error.tilt_angle,
+            twist_angle: error.twist_angle,
+            thrust_axis_alignment: error.thrust_axis_alignment,
             wrench_cmd: *wrench_cmd,
             rotor_forces: actuation.rotor_forces,
             saturation: actuation.saturation,
@@ -251,6 +321,11 @@ pub fn quaternion_wxyz(rotation: &Rotation3<f64>) -> [f64; 4] {
 pub trait TraceSink {
     /// Takes one row (rows arrive in time order).
     fn record(&mut self, row: &TraceRow) -> Result<(), SimError>;
+    /// Whether this sink uses rows at all. `false` (only `()`, and wrappers of it) lets the
+    /// simulator skip building them; the run's metrics are computed either way.
+    fn keeps_rows(&self) -> bool {
+        true
+    }
     /// Called once at the end of a run, completed or failed (flushes buffers).
     fn finish(&mut self) -> Result<(), SimError> {
         Ok(())
@@ -261,6 +336,9 @@ pub trait TraceSink {
 impl TraceSink for () {
     fn record(&mut self, _: &TraceRow) -> Result<(), SimError> {
         Ok(())
+    }
+    fn keeps_rows(&self) -> bool {
+        false
     }
 }
 
@@ -275,6 +353,9 @@ impl TraceSink for Vec<TraceRow> {
 impl<S: TraceSink + ?Sized> TraceSink for &mut S {
     fn record(&mut self, row: &TraceRow) -> Result<(), SimError> {
         (**self).record(row)
+    }
+    fn keeps_rows(&self) -> bool {
+        (**self).keeps_rows()
     }
     fn finish(&mut self) -> Result<(), SimError> {
         (**self).finish()
@@ -329,6 +410,10 @@ impl<S: TraceSink> Decimate<S> {
 }
 
 impl<S: TraceSink> TraceSink for Decimate<S> {
+    fn keeps_rows(&self) -> bool {
+        self.inner.keeps_rows()
+    }
+
     fn record(&mut self, row: &TraceRow) -> Result<(), SimError> {
         let keep = self.seen.is_multiple_of(self.every);
         self.seen += 1;

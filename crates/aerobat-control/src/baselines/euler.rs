@@ -6,8 +6,8 @@
 use core::f64::consts::{PI, TAU};
 
 use aerobat_core::{
-    ControlError, ControlOutput, Controller, Diagnostics, ReferenceSample, RigidBodyParams,
-    RigidBodyState, Singularity, Wrench,
+    ControlError, ControlOutput, Controller, Diagnostics, ReferenceOrder, ReferenceSample,
+    RigidBodyParams, RigidBodyState, Singularity, Wrench,
 };
 use nalgebra::Vector3;
 
@@ -365,6 +365,11 @@ impl EulerCascade {
 
 impl Controller for EulerCascade {
     type State = ();
+
+    /// r_R⁽⁴⁾ (the force jet) and ω̄_R, ω̄̇_R (the heading jet): [`ReferenceOrder::Snap`].
+    fn reference_order(&self) -> ReferenceOrder {
+        ReferenceOrder::Snap
+    }
 
     fn initial_state(&self, _t: f64, _x: &RigidBodyState, _r: &ReferenceSample) {}
 

@@ -5,8 +5,8 @@
 //! divides by R_zᶻ and is singular wherever the body thrust axis is horizontal.
 
 use aerobat_core::{
-    ControlError, ControlOutput, Controller, Diagnostics, ReferenceSample, RigidBodyParams,
-    RigidBodyState, Singularity,
+    ControlError, ControlOutput, Controller, Diagnostics, ReferenceOrder, ReferenceSample,
+    RigidBodyParams, RigidBodyState, Singularity,
 };
 use nalgebra::{Rotation3, Vector3};
 
@@ -144,6 +144,11 @@ impl InertialQuasiStatic {
 
 impl Controller for InertialQuasiStatic {
     type State = ();
+
+    /// r_R⁽⁴⁾ and ω̄_R, ω̄̇_R (the twist feedback's inversion): [`ReferenceOrder::Snap`].
+    fn reference_order(&self) -> ReferenceOrder {
+        ReferenceOrder::Snap
+    }
 
     fn initial_state(&self, _t: f64, _x: &RigidBodyState, _r: &ReferenceSample) {}
 

@@ -5,8 +5,8 @@
 //! *exact* ω_d and ω̇_d of R_d along the closed loop (most public implementations drop them).
 
 use aerobat_core::{
-    ControlError, ControlOutput, Controller, Diagnostics, ReferenceSample, RigidBodyParams,
-    RigidBodyState, Singularity, Wrench,
+    ControlError, ControlOutput, Controller, Diagnostics, ReferenceOrder, ReferenceSample,
+    RigidBodyParams, RigidBodyState, Singularity, Wrench,
 };
 use aerobat_so3::vee;
 use nalgebra::{Matrix3, Rotation3, Vector3};
@@ -333,6 +333,11 @@ impl LeeController {
 
 impl Controller for LeeController {
     type State = ();
+
+    /// r_R⁽⁴⁾ (the force jet) and ω̄_R, ω̄̇_R (the heading jet): [`ReferenceOrder::Snap`].
+    fn reference_order(&self) -> ReferenceOrder {
+        ReferenceOrder::Snap
+    }
 
     fn initial_state(&self, _t: f64, _x: &RigidBodyState, _r: &ReferenceSample) {}
 

@@ -170,6 +170,7 @@ impl Sampled for LoopReference {
             specific_thrust: specific_thrust(&position_derivatives, &gravity),
             position_derivatives,
             gravity_world: gravity,
+            order: aerobat_core::ReferenceOrder::Full,
         }
     }
 }
@@ -279,6 +280,7 @@ impl Sampled for FlatReference {
             specific_thrust: specific_thrust(&position_derivatives, &self.path.gravity),
             position_derivatives,
             gravity_world: self.path.gravity,
+            order: aerobat_core::ReferenceOrder::Full,
         }
     }
 }
@@ -1524,6 +1526,9 @@ fn no_nan_ever_leaves_a_baseline() {
                     tally.singular[singularity_index(singularity)] += 1;
                 }
                 Err(ControlError::NonFinite { .. }) => tally.non_finite += 1,
+                Err(e @ ControlError::ReferenceOrder { .. }) => {
+                    panic!("every sample here is complete: {e}")
+                }
             }
         }
     }
@@ -1566,4 +1571,38 @@ fn assert_finite(out: &ControlOutput<()>) {
         .all(|v| v.is_finite()),
         "{d:?}"
     );
+}
+
+/// Every baseline says it needs only a snap-order sample, and gives the same command from one
+/// (ω̄̈_R, ω̄⃛_R, r_R⁽⁵⁾, r_R⁽⁶⁾ zeroed) as from the full sample, on seeded regular problems.
+#[test]
+fn baselines_need_only_a_snap_order_reference() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(99);
+    let mut compared = 0;
+    for _ in 0..200 {
+        let (x, full, _) = random_problem(&mut rng, 0);
+        let mut snap = full;
+        snap.order = aerobat_core::ReferenceOrder::Snap;
+        snap.omega_derivatives[2..].fill(Vector3::zeros());
+        snap.position_derivatives[5..].fill(Vector3::zeros());
+        for (name, law) in &baselines() {
+            assert_eq!(
+                law.reference_order(),
+                aerobat_core::ReferenceOrder::Snap,
+                "{name}"
+            );
+            match (
+                law.evaluate(0.0, &x, &(), &full),
+                law.evaluate(0.0, &x, &(), &snap),
+            ) {
+                (Ok(a), Ok(b)) => {
+                    assert_eq!(a.wrench, b.wrench, "{name}");
+                    compared += 1;
+                }
+                (Err(a), Err(b)) => assert_eq!(a, b, "{name}"),
+                (a, b) => panic!("{name}: {a:?} vs {b:?}"),
+            }
+        }
+    }
+    assert!(compared > 500, "only {compared} regular evaluations");
 }

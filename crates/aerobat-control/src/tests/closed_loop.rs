@@ -552,3 +552,43 @@ fn a_model_mismatch_breaks_exactness() {
     );
     assert!(a.position > 1e-3 && b.position > 1e-3);
 }
+
+/// The orders the laws declare, and the quasi-static law refusing a snap-order sample with a
+/// typed error (it would otherwise read ω̄̈_R = ω̄⃛_R = 0) while the dynamic law, which needs
+/// no more, gives the same command from a snap sample as from the full one.
+#[test]
+fn laws_declare_and_check_their_reference_order() {
+    use aerobat_core::{ReferenceOrder, State};
+    let reference = SyntheticReference::wavy();
+    let full = reference.sample(0.7);
+    let mut snap = full;
+    snap.order = ReferenceOrder::Snap;
+    snap.omega_derivatives[2] = Vector3::zeros();
+    snap.omega_derivatives[3] = Vector3::zeros();
+    snap.position_derivatives[5] = Vector3::zeros();
+    snap.position_derivatives[6] = Vector3::zeros();
+    let x = RigidBodyState::new(
+        full.position() + Vector3::new(0.1, -0.2, 0.05),
+        full.velocity() + Vector3::new(0.0, 0.1, 0.0),
+        full.world_from_reference * exp(&Vector3::new(0.1, 0.05, -0.3)),
+        Vector3::new(0.2, 0.1, -0.1),
+    );
+    let quasi_static = QuasiStaticFeedback::new(params(), QuasiStaticGains::default());
+    assert_eq!(quasi_static.reference_order(), ReferenceOrder::Full);
+    assert!(quasi_static.evaluate(0.7, &x, &(), &full).is_ok());
+    assert_eq!(
+        quasi_static.evaluate(0.7, &x, &(), &snap).unwrap_err(),
+        ControlError::ReferenceOrder {
+            needed: ReferenceOrder::Full,
+            provided: ReferenceOrder::Snap,
+        }
+    );
+    let dynamic = DynamicFeedback::new(params(), DynamicGains::default());
+    assert_eq!(dynamic.reference_order(), ReferenceOrder::Snap);
+    let z = dynamic.initial_state(0.7, &x, &full);
+    assert!(z.is_finite());
+    let from_full = dynamic.evaluate(0.7, &x, &z, &full).expect("regular");
+    let from_snap = dynamic.evaluate(0.7, &x, &z, &snap).expect("regular");
+    assert_eq!(from_full.wrench, from_snap.wrench);
+    assert_eq!(from_full.state_derivative, from_snap.state_derivative);
+}

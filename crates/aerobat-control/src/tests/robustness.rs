@@ -219,6 +219,9 @@ fn tally<Z: aerobat_core::State>(
             counts.singular += 1;
         }
         Err(ControlError::NonFinite { .. }) => counts.non_finite += 1,
+        Err(e @ ControlError::ReferenceOrder { .. }) => {
+            panic!("every sample here is complete: {e}")
+        }
     }
 }
 

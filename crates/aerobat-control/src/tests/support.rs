@@ -157,6 +157,7 @@ impl SyntheticReference {
             omega_derivatives: self.omega(t),
             specific_thrust: [s, s1, s2],
             gravity_world: self.gravity,
+            order: aerobat_core::ReferenceOrder::Full,
         }
     }
 }

@@ -262,3 +262,92 @@ fn trace_angles_are_the_true_attitude_error_and_match_the_controller_diagnostics
         );
     }
 }
+
+/// A reference that counts the orders it is asked for (index 0: snap, 1: full) and answers
+/// with exactly the order asked.
+struct OrderSpy {
+    inner: Circle,
+    asked: std::cell::Cell<[usize; 2]>,
+}
+
+impl aerobat_core::Reference for OrderSpy {
+    fn sample(
+        &self,
+        t: f64,
+    ) -> Result<aerobat_core::ReferenceSample, aerobat_core::ReferenceError> {
+        self.sample_to_order(t, aerobat_core::ReferenceOrder::Full)
+    }
+    fn sample_to_order(
+        &self,
+        t: f64,
+        order: aerobat_core::ReferenceOrder,
+    ) -> Result<aerobat_core::ReferenceSample, aerobat_core::ReferenceError> {
+        let mut asked = self.asked.get();
+        asked[usize::from(order == aerobat_core::ReferenceOrder::Full)] += 1;
+        self.asked.set(asked);
+        let mut r = self.inner.sample(t)?;
+        r.order = order;
+        Ok(r)
+    }
+}
+
+/// [`GeometricPd`] reads no more than r̈_R, so it may say `Snap`; it checks it is given that.
+struct SnapPd(GeometricPd);
+
+impl aerobat_core::Controller for SnapPd {
+    type State = ();
+    fn initial_state(&self, _: f64, _: &RigidBodyState, _: &aerobat_core::ReferenceSample) {}
+    fn reference_order(&self) -> aerobat_core::ReferenceOrder {
+        aerobat_core::ReferenceOrder::Snap
+    }
+    fn evaluate(
+        &self,
+        t: f64,
+        x: &RigidBodyState,
+        z: &(),
+        r: &aerobat_core::ReferenceSample,
+    ) -> Result<aerobat_core::ControlOutput<()>, aerobat_core::ControlError> {
+        assert_eq!(r.order, aerobat_core::ReferenceOrder::Snap);
+        self.0.evaluate(t, x, z, r)
+    }
+}
+
+/// The simulator samples the reference to the controller's `reference_order` (through the
+/// `&R` blanket impl), at every stage in continuous time and once a step sampled.
+#[test]
+fn the_reference_is_sampled_to_the_controllers_order() {
+    let plant = TestPlant::quad(0.8);
+    let x0 = RigidBodyState::at_rest(Vector3::new(0.5, 0.0, 1.0));
+    for config in [
+        SimConfig::new(1e-3, 0.1),
+        SimConfig::new(1e-3, 0.1).with_control_period(1e-3),
+    ] {
+        let continuous = config.control_period.is_none();
+        // 100 steps: 4 stages each plus the final row (continuous), or one a step plus the
+        // final row; one more for the start.
+        let expected = if continuous { 4 * 100 + 1 + 1 } else { 101 + 1 };
+        let spy = OrderSpy {
+            inner: circle(),
+            asked: std::cell::Cell::new([0, 0]),
+        };
+        let full = Simulation::new(plant, GeometricPd::new(plant.params), &spy, x0, config)
+            .expect("valid")
+            .run(&mut ());
+        assert!(full.is_completed(), "{:?}", full.result);
+        assert_eq!(spy.asked.get(), [0, expected], "continuous: {continuous}");
+        spy.asked.set([0, 0]);
+        let snap = Simulation::new(
+            plant,
+            SnapPd(GeometricPd::new(plant.params)),
+            &spy,
+            x0,
+            config,
+        )
+        .expect("valid")
+        .run(&mut ());
+        assert!(snap.is_completed(), "{:?}", snap.result);
+        assert_eq!(spy.asked.get(), [expected, 0], "continuous: {continuous}");
+        // Same law, same samples below r⁽³⁾: the same flight.
+        assert_eq!(snap.final_rigid_body, full.final_rigid_body);
+    }
+}

@@ -339,6 +339,7 @@ impl Reference for Circle {
             omega_derivatives: [Vector3::zeros(); 4],
             specific_thrust: [(p[2] - g).norm(), 0.0, 0.0],
             gravity_world: g,
+            order: aerobat_core::ReferenceOrder::Full,
         })
     }
 }
@@ -370,6 +371,7 @@ impl Reference for RampToFreeFall {
             omega_derivatives: [Vector3::zeros(); 4],
             specific_thrust: [margin, -gz, 0.0],
             gravity_world: g,
+            order: aerobat_core::ReferenceOrder::Full,
         })
     }
 }

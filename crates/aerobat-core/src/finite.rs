@@ -1,0 +1,81 @@
+//! A branch-free "is every value finite?" accumulator for the hot paths, where the simulator and
+//! the laws check every state, reference sample and output they touch. Per value it ORs one
+//! integer word; the answer is one bit test at the end — no comparison per value and no
+//! floating-point dependency chain (a chain of `acc += v·0` costs four cycles a value).
+
+use nalgebra::SMatrix;
+
+/// The exponent field of an IEEE-754 double.
+const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+/// One unit of the exponent field.
+const EXPONENT_UNIT: u64 = 0x0010_0000_0000_0000;
+/// The bit the exponent field carries into when it is all ones.
+const CARRY: u64 = 0x8000_0000_0000_0000;
+
+/// Accumulates whether every value seen is finite.
+///
+/// A double is NaN or ±∞ exactly when its exponent field is all ones; adding one exponent unit
+/// to the field then carries into bit 63, and into no other case. OR is associative, so the
+/// compiler vectorizes the accumulation.
+///
+/// # Example
+/// ```
+/// use aerobat_core::FiniteCheck;
+/// use nalgebra::Vector3;
+/// let mut check = FiniteCheck::new();
+/// check.scalar(1.0).vector(&Vector3::new(0.0, -f64::MAX, 1e-310));
+/// assert!(check.all_finite());
+/// check.scalar(f64::NAN);
+/// assert!(!check.all_finite());
+/// ```
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct FiniteCheck(u64);
+
+impl FiniteCheck {
+    /// Nothing seen yet (all finite).
+    #[must_use]
+    pub const fn new() -> Self {
+        Self(0)
+    }
+
+    /// Takes one value.
+    #[inline(always)]
+    pub fn scalar(&mut self, value: f64) -> &mut Self {
+        self.0 |= (value.to_bits() & EXPONENT) + EXPONENT_UNIT;
+        self
+    }
+
+    /// Takes every value of a slice.
+    #[inline(always)]
+    pub fn slice(&mut self, values: &[f64]) -> &mut Self {
+        for &v in values {
+            self.scalar(v);
+        }
+        self
+    }
+
+    /// Takes every entry of a fixed-size vector or matrix.
+    #[inline(always)]
+    pub fn vector<const R: usize, const C: usize>(&mut self, m: &SMatrix<f64, R, C>) -> &mut Self {
+        self.slice(m.as_slice())
+    }
+
+    /// Takes every entry of an array of fixed-size vectors or matrices.
+    #[inline(always)]
+    pub fn vectors<const R: usize, const C: usize>(
+        &mut self,
+        ms: &[SMatrix<f64, R, C>],
+    ) -> &mut Self {
+        for m in ms {
+            self.vector(m);
+        }
+        self
+    }
+
+    /// `true` when every value taken so far was finite.
+    #[must_use]
+    #[inline(always)]
+    pub fn all_finite(&self) -> bool {
+        self.0 & CARRY == 0
+    }
+}
