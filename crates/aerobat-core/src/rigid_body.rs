@@ -121,7 +121,7 @@ impl Tangent for RigidBodyTangent {
 impl State for RigidBodyState {
     type Tangent = RigidBodyTangent;
     /// r + h·ṙ, v + h·v̇, R·exp(h·hat θ), ω + h·ω̇.
-    #[inline]
+    #[inline(always)]
     fn retract(&self, dx: &RigidBodyTangent, h: f64) -> Self {
         Self {
             position_world: self.position_world + dx.velocity_world * h,

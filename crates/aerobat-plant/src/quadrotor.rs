@@ -467,6 +467,7 @@ impl Quadrotor {
     /// assert_relative_eq!(dx.angular_acceleration_body.z, 1.0, epsilon = 1e-12);
     /// ```
     #[must_use]
+    #[inline(always)]
     pub fn rigid_body_derivative(
         &self,
         t: f64,

@@ -68,6 +68,7 @@ fn rodrigues_coefficients(theta2: f64) -> (f64, f64) {
 /// assert_relative_eq!(r * Vector3::x(), Vector3::y(), epsilon = 1e-15);
 /// ```
 #[must_use]
+#[inline]
 pub fn exp(phi: &Vector3<f64>) -> Rotation3<f64> {
     let theta2 = phi.norm_squared();
     let (a, b) = rodrigues_coefficients(theta2);

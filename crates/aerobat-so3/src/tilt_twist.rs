@@ -97,6 +97,7 @@ impl TiltTwist {
     /// let upside_down = exp(&Vector3::new(std::f64::consts::PI, 0.0, 0.0));
     /// assert!(matches!(TiltTwist::from_rotation(&upside_down), Err(So3Error::Singular { .. })));
     /// ```
+    #[inline]
     pub fn from_rotation(d: &Rotation3<f64>) -> Result<Self, So3Error> {
         Self::from_rotation_with_margin(d, MIN_MARGIN)
     }
@@ -111,6 +112,7 @@ impl TiltTwist {
     /// assert!(TiltTwist::from_rotation_with_margin(&tilted, 0.1).is_err());
     /// assert!(TiltTwist::from_rotation_with_margin(&tilted, 1e-3).is_ok());
     /// ```
+    #[inline]
     pub fn from_rotation_with_margin(
         d: &Rotation3<f64>,
         min_margin: f64,
