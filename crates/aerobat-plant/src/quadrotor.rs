@@ -509,7 +509,7 @@ impl Plant for Quadrotor {
 
     /// Σ under the wrench the rotors produce: the command itself when the rotors are
     /// unlimited (no allocation is computed), else the mixed wrench.
-    #[inline]
+    #[inline(always)]
     fn derivative(&self, t: f64, x: &RigidBodyState, wrench_cmd: &Wrench) -> RigidBodyTangent {
         if self.params.mixer.limits().is_unlimited() {
             self.rigid_body_derivative(t, x, wrench_cmd)

@@ -15,12 +15,15 @@
 
 use aerobat_core::{Diagnostics, Wrench};
 
-use crate::trace::{TraceRow, TrueError};
+use crate::trace::{HalfTurn, TraceRow};
 
-/// What the metrics read of one instant (the fields of a [`TraceRow`] they use).
+/// What the metrics read of one instant (the fields of a [`TraceRow`] they use, with the tilt
+/// and |twist| as [`HalfTurn`]s).
 pub(crate) struct StepValues<'a> {
     pub(crate) t: f64,
-    pub(crate) error: &'a TrueError,
+    pub(crate) position_error_world: &'a nalgebra::Vector3<f64>,
+    pub(crate) tilt: HalfTurn,
+    pub(crate) twist: HalfTurn,
     pub(crate) wrench: &'a Wrench,
     pub(crate) rotor_forces: &'a [f64; 4],
     pub(crate) saturation: f64,
@@ -101,6 +104,11 @@ pub struct MetricsAccumulator {
     previous: Option<Previous>,
     settled_since: Option<f64>,
     error_sq_integral: f64,
+    /// The largest |δ| so far, with its key.
+    max_twist: (f64, HalfTurn),
+    final_twist: HalfTurn,
+    /// The largest α so far, with its key.
+    max_tilt: (f64, HalfTurn),
 }
 
 impl MetricsAccumulator {
@@ -130,21 +138,19 @@ impl MetricsAccumulator {
             previous: None,
             settled_since: None,
             error_sq_integral: 0.0,
+            max_twist: (0.0, HalfTurn::new(0.0, 1.0)),
+            final_twist: HalfTurn::new(0.0, 1.0),
+            max_tilt: (0.0, HalfTurn::new(0.0, 1.0)),
         }
     }
 
     /// Takes the next row (rows in time order).
     pub fn record(&mut self, row: &TraceRow) {
-        let error = TrueError {
-            position_error_world: row.position_error_world,
-            position_error_reference: row.position_error_reference,
-            tilt_angle: row.tilt_angle,
-            twist_angle: row.twist_angle,
-            thrust_axis_alignment: row.thrust_axis_alignment,
-        };
         self.record_step(&StepValues {
             t: row.t,
-            error: &error,
+            position_error_world: &row.position_error_world,
+            tilt: HalfTurn::from_angle(row.tilt_angle),
+            twist: HalfTurn::from_angle(row.twist_angle),
             wrench: &row.wrench_cmd,
             rotor_forces: &row.rotor_forces,
             saturation: row.saturation,
@@ -156,7 +162,7 @@ impl MetricsAccumulator {
     #[inline]
     pub(crate) fn record_step(&mut self, step: &StepValues<'_>) {
         let m = &mut self.metrics;
-        let error = step.error.position_error_world.norm();
+        let error = step.position_error_world.norm();
         let error_sq = error * error;
         let thrust_sq = step.wrench.thrust * step.wrench.thrust;
         let torque_sq = step.wrench.torque_body.norm_squared();
@@ -168,10 +174,16 @@ impl MetricsAccumulator {
         m.t_end = step.t;
         m.max_position_error = m.max_position_error.max(error);
         m.final_position_error = error;
-        let twist = step.error.twist_angle.abs();
-        m.max_twist_error = m.max_twist_error.max(twist);
-        m.final_twist_error = twist;
-        m.max_tilt_angle = m.max_tilt_angle.max(step.error.tilt_angle);
+        // The angles are compared by key and taken (atan2) once, in `finish`.
+        let twist_key = step.twist.key();
+        if twist_key > self.max_twist.0 {
+            self.max_twist = (twist_key, step.twist);
+        }
+        self.final_twist = step.twist;
+        let tilt_key = step.tilt.key();
+        if tilt_key > self.max_tilt.0 {
+            self.max_tilt = (tilt_key, step.tilt);
+        }
         m.min_free_fall_margin = m
             .min_free_fall_margin
             .min(step.diagnostics.free_fall_margin);
@@ -218,6 +230,9 @@ impl MetricsAccumulator {
             m.final_position_error
         };
         m.settling_time = self.settled_since.map(|t| t - m.t_start);
+        m.max_twist_error = self.max_twist.1.angle();
+        m.final_twist_error = self.final_twist.angle();
+        m.max_tilt_angle = self.max_tilt.1.angle();
         Some(m)
     }
 }

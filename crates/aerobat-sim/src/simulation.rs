@@ -34,7 +34,9 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use crate::config::SimConfig;
 use crate::error::SimError;
 use crate::metrics::{Metrics, MetricsAccumulator, StepValues};
-use crate::trace::{Decimate, TraceRow, TraceSink, TrueError, actuation_and_diagnostics_finite};
+use crate::trace::{
+    Decimate, HalfTurn, TraceRow, TraceSink, TrueError, actuation_and_diagnostics_finite,
+};
 
 /// The outcome of a run: whether it completed, how far it got, and its metrics. The trace is in
 /// the sink the run was given, up to the instant it stopped.
@@ -180,7 +182,9 @@ impl<S: TraceSink> Recorder<S> {
         let error = TrueError::new(&rb, r);
         self.metrics.record_step(&StepValues {
             t,
-            error: &error,
+            position_error_world: &error.position_error_world,
+            tilt: error.tilt,
+            twist: HalfTurn::new(error.twist.sin, error.twist.cos),
             wrench,
             rotor_forces: &actuation.rotor_forces,
             saturation: actuation.saturation,
@@ -293,6 +297,7 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
     }
 
     /// The reference at `stage_t`, to the order the controller needs.
+    #[inline]
     fn sample(&self, t: f64, stage_t: f64) -> Result<ReferenceSample, SimError> {
         let r = self
             .reference
@@ -338,6 +343,7 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
         Ok(out)
     }
 
+    #[inline(always)]
     fn plant_derivative(
         &self,
         t: f64,

@@ -17,6 +17,7 @@
 use std::io::Write;
 
 use aerobat_core::{Actuation, Diagnostics, FiniteCheck, ReferenceSample, RigidBodyState, Wrench};
+use aerobat_so3::TwistComponents;
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 
 use crate::error::SimError;
@@ -104,15 +105,55 @@ pub struct TraceRow {
     pub diagnostics: Diagnostics,
 }
 
+/// An angle θ ∈ [0, π] kept as its pair (sin θ ≥ 0, cos θ), unit to rounding, so that runs
+/// can compare and accumulate angles without an `atan2` per step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct HalfTurn {
+    sin: f64,
+    cos: f64,
+}
+
+impl HalfTurn {
+    /// From a (sin θ, cos θ) pair; the sign of `sin` is dropped (θ ∈ [0, π]).
+    #[inline]
+    pub(crate) fn new(sin: f64, cos: f64) -> Self {
+        Self {
+            sin: sin.abs(),
+            cos,
+        }
+    }
+
+    /// From |angle|, for angles that are already computed.
+    pub(crate) fn from_angle(angle: f64) -> Self {
+        let (sin, cos) = angle.abs().sin_cos();
+        Self { sin, cos }
+    }
+
+    /// θ = atan2(sin, cos).
+    #[inline]
+    pub(crate) fn angle(&self) -> f64 {
+        f64::atan2(self.sin, self.cos)
+    }
+
+    /// The diamond angle 1 − cos/(sin + |cos|) ∈ [0, 2]: strictly increasing in θ, with slope
+    /// between 1/2 and 1, so comparing keys compares angles to rounding (no flat spot near
+    /// π/2, where sin θ alone would lose half the digits).
+    #[inline]
+    pub(crate) fn key(&self) -> f64 {
+        1.0 - self.cos / (self.sin + self.cos.abs())
+    }
+}
+
 /// The ground-truth errors of an instant, from the true state and the reference: d = r − r_R,
-/// d̄ = R_Rᵀ d, and from D = R_Rᵀ R the tilt α = atan2(‖(D_zˣ, D_zʸ)‖, D_zᶻ), the twist δ of
-/// D = P·Δ (0 where undefined) and D_zᶻ.
+/// d̄ = R_Rᵀ d, and from D = R_Rᵀ R the tilt α (as a [`HalfTurn`] from
+/// (‖(D_zˣ, D_zʸ)‖, D_zᶻ)), the twist δ of D = P·Δ (as its (sin, cos) pair; δ = 0 where
+/// undefined, at α = π) and D_zᶻ. No `atan2`: the angles are taken only where a row is built.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct TrueError {
     pub(crate) position_error_world: Vector3<f64>,
     pub(crate) position_error_reference: Vector3<f64>,
-    pub(crate) tilt_angle: f64,
-    pub(crate) twist_angle: f64,
+    pub(crate) tilt: HalfTurn,
+    pub(crate) twist: TwistComponents,
     pub(crate) thrust_axis_alignment: f64,
 }
 
@@ -125,13 +166,15 @@ impl TrueError {
             world_from_reference.inverse_transform_vector(&position_error_world);
         let d = world_from_reference.inverse() * rigid_body.world_from_body;
         let dm = d.matrix();
-        let tilt_angle = f64::atan2(dm[(0, 2)].hypot(dm[(1, 2)]), dm[(2, 2)]);
-        let twist_angle = aerobat_so3::TiltTwist::from_rotation(&d).map_or(0.0, |tt| tt.twist());
+        let (x, y) = (dm[(0, 2)], dm[(1, 2)]);
+        let tilt = HalfTurn::new((x * x + y * y).sqrt(), dm[(2, 2)]);
+        let twist = aerobat_so3::TiltTwist::twist_components(&d)
+            .unwrap_or(TwistComponents { sin: 0.0, cos: 1.0 });
         Self {
             position_error_world,
             position_error_reference,
-            tilt_angle,
-            twist_angle,
+            tilt,
+            twist,
             thrust_axis_alignment: dm[(2, 2)],
         }
     }
@@ -214,8 +257,8 @@ impl TraceRow {
             world_from_reference: reference.world_from_reference,
             position_error_world: error.position_error_world,
             position_error_reference: error.position_error_reference,
-            tilt_angle: error.tilt_angle,
-            twist_angle: error.twist_angle,
+            tilt_angle: error.tilt.angle(),
+            twist_angle: error.twist.angle(),
             thrust_axis_alignment: error.thrust_axis_alignment,
             wrench_cmd: *wrench_cmd,
             rotor_forces: actuation.rotor_forces,

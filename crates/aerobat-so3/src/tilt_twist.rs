@@ -59,6 +59,25 @@ fn wrap_half_open(angle: f64) -> f64 {
     }
 }
 
+/// The twist of a decomposition as (sin δ, cos δ) = (Δ₁₀, Δ₀₀), unit to rounding
+/// ([`TiltTwist::twist_components`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TwistComponents {
+    /// Δ₁₀ = sin δ.
+    pub sin: f64,
+    /// Δ₀₀ = cos δ.
+    pub cos: f64,
+}
+
+impl TwistComponents {
+    /// δ = atan2(sin, cos) ∈ (−π, π].
+    #[must_use]
+    #[inline]
+    pub fn angle(&self) -> f64 {
+        wrap_half_open(f64::atan2(self.sin, self.cos))
+    }
+}
+
 /// The decomposition D = P·Δ of an attitude error into a tilt P (eq. (8)) and a twist
 /// Δ = Rz(δ) about the body thrust axis.
 ///
@@ -134,14 +153,51 @@ impl TiltTwist {
             margin,
             inv_margin: 1.0 / margin,
         };
-        // δ = atan2(Δ₁₀, Δ₀₀) with Δ = PᵀD (columns 0 and 1 of P against column 0 of D).
-        let p = tt.tilt();
-        let p = p.matrix();
-        let d_x = m.column(0);
-        let delta_10 = p.column(1).dot(&d_x);
-        let delta_00 = p.column(0).dot(&d_x);
-        tt.delta = wrap_half_open(f64::atan2(delta_10, delta_00));
+        tt.delta = tt.twist_components_of(d).angle();
         Ok(tt)
+    }
+
+    /// The twist of `d` as its (sin δ, cos δ) pair, without the `atan2`: what
+    /// [`TiltTwist::from_rotation`] computes δ from (so `angle()` of the result is bit for bit
+    /// its `twist()`). For callers that only compare or accumulate twists, e.g. run metrics.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_so3::{TiltTwist, exp};
+    /// use approx::assert_relative_eq;
+    /// use nalgebra::Vector3;
+    /// let d = exp(&Vector3::new(0.3, -0.2, 1.0));
+    /// let c = TiltTwist::twist_components(&d)?;
+    /// assert_eq!(c.angle(), TiltTwist::from_rotation(&d)?.twist());
+    /// assert_relative_eq!(c.sin.hypot(c.cos), 1.0, epsilon = 1e-15);
+    /// # Ok::<(), aerobat_so3::So3Error>(())
+    /// ```
+    #[inline]
+    pub fn twist_components(d: &Rotation3<f64>) -> Result<TwistComponents, So3Error> {
+        let m = d.matrix();
+        let margin = one_plus_z(m[(0, 2)], m[(1, 2)], m[(2, 2)]);
+        if !(margin > MIN_MARGIN) {
+            return Err(So3Error::Singular { margin });
+        }
+        let tt = Self {
+            d_z: Vector3::new(m[(0, 2)], m[(1, 2)], m[(2, 2)]),
+            delta: 0.0,
+            margin,
+            inv_margin: 1.0 / margin,
+        };
+        Ok(tt.twist_components_of(d))
+    }
+
+    /// (Δ₁₀, Δ₀₀) of Δ = PᵀD: columns 0 and 1 of P against column 0 of D.
+    #[inline]
+    fn twist_components_of(&self, d: &Rotation3<f64>) -> TwistComponents {
+        let p = self.tilt();
+        let p = p.matrix();
+        let d_x = d.matrix().column(0);
+        TwistComponents {
+            sin: p.column(1).dot(&d_x),
+            cos: p.column(0).dot(&d_x),
+        }
     }
 
     /// Builds the decomposition from the body thrust axis `d_z` (reference coordinates) and the

@@ -120,3 +120,88 @@ fn a_run_that_does_not_settle_has_no_settling_time() {
     assert_eq!(m.settling_time, None);
     assert_eq!(m.saturated_time, 0.0);
 }
+
+/// The metrics of a run (computed online without building rows for the `()` sink, angles by
+/// key) equal the metrics recomputed from its collected rows: a tilted, spinning start
+/// around a circle, so tilt and twist vary.
+#[test]
+fn metrics_without_rows_equal_metrics_from_the_rows() {
+    use super::systems::{Circle, perturbed_start};
+    let plant = TestPlant::quad(MASS);
+    let reference = Circle {
+        radius: 0.5,
+        rate: 1.5,
+        height: 1.0,
+    };
+    for config in [
+        SimConfig::new(1e-3, 3.0),
+        SimConfig::new(1e-3, 3.0).with_control_period(2e-3),
+    ] {
+        let sim = Simulation::new(
+            plant,
+            GeometricPd::new(plant.params),
+            reference,
+            perturbed_start(),
+            config,
+        )
+        .expect("valid config");
+        let online = sim.run(&mut ()).metrics.expect("completed");
+        let (rows, report) = sim.run_collect();
+        assert_eq!(report.metrics, Some(online), "the sink does not change the metrics");
+        let mut offline = crate::MetricsAccumulator::new(config.settling_threshold);
+        for row in &rows {
+            offline.record(row);
+        }
+        let offline = offline.finish().expect("rows");
+        assert!(online.max_tilt_angle > 0.1 && online.max_twist_error > 0.01);
+        for (name, a, b) in [
+            ("max tilt", online.max_tilt_angle, offline.max_tilt_angle),
+            ("max twist", online.max_twist_error, offline.max_twist_error),
+            ("final twist", online.final_twist_error, offline.final_twist_error),
+        ] {
+            assert!((a - b).abs() <= 4.0 * f64::EPSILON, "{name}: {a} vs {b}");
+        }
+        let max_row_tilt = rows.iter().map(|r| r.tilt_angle).fold(0.0, f64::max);
+        assert!((online.max_tilt_angle - max_row_tilt).abs() <= 4.0 * f64::EPSILON);
+        let same = crate::Metrics {
+            max_tilt_angle: offline.max_tilt_angle,
+            max_twist_error: offline.max_twist_error,
+            final_twist_error: offline.final_twist_error,
+            ..online
+        };
+        assert_eq!(same, offline);
+    }
+}
+
+/// The diamond-angle key orders angles on [0, π] as the angles do, including pairs 1e-12 apart
+/// next to π/2 (where sin θ alone cannot tell them apart) and next to 0 and π.
+#[test]
+fn half_turn_keys_order_angles() {
+    use crate::trace::HalfTurn;
+    let mut angles: Vec<f64> = (0..=2000)
+        .map(|i| std::f64::consts::PI * f64::from(i) / 2000.0)
+        .collect();
+    for centre in [0.0, std::f64::consts::FRAC_PI_2, std::f64::consts::PI] {
+        for k in 1..=5 {
+            for sign in [-1.0, 1.0] {
+                let a: f64 = centre + sign * 1e-12 * f64::from(k);
+                if (0.0..=std::f64::consts::PI).contains(&a) {
+                    angles.push(a);
+                }
+            }
+        }
+    }
+    angles.sort_by(f64::total_cmp);
+    angles.dedup();
+    let keys: Vec<f64> = angles
+        .iter()
+        .map(|&a| HalfTurn::new(a.sin(), a.cos()).key())
+        .collect();
+    for (w, a) in keys.windows(2).zip(angles.windows(2)) {
+        assert!(w[1] > w[0], "keys of {} and {} are not ordered", a[0], a[1]);
+    }
+    for &a in &angles {
+        let back = HalfTurn::new(a.sin(), a.cos()).angle();
+        assert!((back - a).abs() <= 2.0 * f64::EPSILON * a.max(1.0), "{a}");
+    }
+}
