@@ -1,7 +1,7 @@
 //! Criterion benchmarks of the simulator: one RKMK4 step of the plant alone; one closed-loop step
 //! in the sampled-data mode (controller once, RK4 of the plant under the held wrench, one
-//! reference sample) and in the continuous-time mode (reference and controller at every RK4
-//! stage); a full 10 s flight at dt = 1 ms in both modes without trace output; the same flight
+//! reference sample) and in the continuous-time mode (controller at every RK4 stage, reference
+//! at each distinct stage time: two samples a step, as `Simulation` does); a full 10 s flight at dt = 1 ms in both modes without trace output; the same flight
 //! end to end with the CSV trace written to a file (construction included: what the RotorPy
 //! comparison of docs/performance.md times); and a 1000-run Monte Carlo campaign on 1 and 2
 //! threads (throughput in drone-steps).
@@ -128,21 +128,36 @@ where
         });
         group.finish();
     }
-    // Continuous-time step: reference and controller at every stage.
+    // Continuous-time step: the controller at every stage, the reference at every distinct
+    // stage time, as `Simulation` samples it (the two midpoint stages share t + h/2 and the
+    // last stage is the next step's first, so two samples a step).
     {
         let mut t = 0.0;
         let x0 = start();
-        let r0 = reference.sample(0.0).expect("regular reference");
+        let r0 = reference
+            .sample_to_order(0.0, order)
+            .expect("regular reference");
         let mut state = (x0, controller.initial_state(0.0, &x0, &r0));
+        let mut cache = [(0.0, r0), (f64::NAN, r0)];
+        let mut older = 1;
         let mut group = c.benchmark_group("sim/step_continuous");
         group.bench_function(name, |b| {
             b.iter(|| {
                 state = rk4_step(&state, t, DT, |ts, (x, z)| {
-                    let r = reference
-                        .sample_to_order(ts, order)
-                        .expect("regular reference");
+                    let slot = match cache.iter().position(|(tc, _)| *tc == ts) {
+                        Some(i) => i,
+                        None => {
+                            let r = reference
+                                .sample_to_order(ts, order)
+                                .expect("regular reference");
+                            let i = older;
+                            cache[i] = (ts, r);
+                            older = 1 - i;
+                            i
+                        }
+                    };
                     let out = controller
-                        .evaluate(ts, &plant.rigid_body(x), z, &r)
+                        .evaluate(ts, &plant.rigid_body(x), z, &cache[slot].1)
                         .expect("regular evaluation");
                     Ok::<_, Infallible>((
                         plant.derivative(ts, x, &out.wrench),

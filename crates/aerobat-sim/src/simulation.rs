@@ -130,12 +130,56 @@ pub struct Simulation<P: Plant, C: Controller, R: Reference> {
     config: SimConfig,
 }
 
-/// What one closed-loop evaluation produced.
+/// What one closed-loop evaluation produced (its reference sample stays in the
+/// [`SampleCache`]).
 struct Evaluation<T> {
     tangent: T,
     wrench: Wrench,
     diagnostics: Diagnostics,
-    reference: ReferenceSample,
+}
+
+/// The last two reference samples, by exact stage time. The two midpoint stages of an RK4 step
+/// share t + h/2, and a step's last stage time t + h is the next step's t (h = t_{k+1} − t_k
+/// is exact by Sterbenz's lemma for t_k ≥ 0, so t_k + h = t_{k+1}): the continuous-time loop
+/// samples the reference twice per step instead of four times. A miss replaces the older
+/// entry. Relies on [`Reference::sample_to_order`] being a function of t alone.
+struct SampleCache {
+    /// (bits of the stage time, sample); `EMPTY` never equals a finite time's bits.
+    entries: [(u64, ReferenceSample); 2],
+    older: usize,
+}
+
+impl SampleCache {
+    /// A NaN bit pattern: no (finite) stage time has it.
+    const EMPTY: u64 = u64::MAX;
+
+    fn new(first: ReferenceSample) -> Self {
+        Self {
+            entries: [(first.t.to_bits(), first), (Self::EMPTY, first)],
+            older: 1,
+        }
+    }
+
+    /// The sample at `stage_t`, from the cache or from `sample`.
+    #[inline]
+    fn get(
+        &mut self,
+        stage_t: f64,
+        sample: impl FnOnce() -> Result<ReferenceSample, SimError>,
+    ) -> Result<&ReferenceSample, SimError> {
+        let key = stage_t.to_bits();
+        let slot = if self.entries[0].0 == key {
+            0
+        } else if self.entries[1].0 == key {
+            1
+        } else {
+            let i = self.older;
+            self.entries[i] = (key, sample()?);
+            self.older = 1 - i;
+            i
+        };
+        Ok(&self.entries[slot].1)
+    }
 }
 
 /// The closed-loop state (x, z) and its tangent.
@@ -147,6 +191,8 @@ struct Start<P: Plant, C: Controller> {
     x: P::State,
     z: C::State,
     output: ControlOutput<C::State>,
+    /// The reference at t0.
+    reference: ReferenceSample,
 }
 
 /// A run in progress: where rows go and what has been recorded.
@@ -364,22 +410,23 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
     }
 
     /// The closed-loop vector field at `(stage_t, (x, z))`, in a step from `t`.
+    #[inline]
     fn closed_loop(
         &self,
         t: f64,
         stage_t: f64,
         state: &LoopState<P, C>,
+        cache: &mut SampleCache,
     ) -> Result<Evaluation<LoopTangent<P, C>>, SimError> {
         let (x, z) = state;
-        let r = self.sample(t, stage_t)?;
+        let r = cache.get(stage_t, || self.sample(t, stage_t))?;
         let rb = self.plant.rigid_body(x);
-        let out = self.control(t, stage_t, &rb, z, &r)?;
+        let out = self.control(t, stage_t, &rb, z, r)?;
         let dx = self.plant_derivative(t, stage_t, x, &out.wrench)?;
         Ok(Evaluation {
             tangent: (dx, out.state_derivative),
             wrench: out.wrench,
             diagnostics: out.diagnostics,
-            reference: r,
         })
     }
 
@@ -412,6 +459,7 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
             x: x0,
             z: z0,
             output: out0,
+            reference: r0,
         })
     }
 
@@ -419,15 +467,17 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
         let n = self.config.step_count();
         let integrator = self.config.integrator;
         let start = self.start()?;
+        let mut cache = SampleCache::new(start.reference);
         let mut state = (start.x, start.z);
         for k in 0..=n {
             let t = self.config.time(k, n);
-            let first = self.closed_loop(t, t, &state)?;
+            let first = self.closed_loop(t, t, &state, &mut cache)?;
+            let r = cache.get(t, || self.sample(t, t))?;
             rec.record(
                 &self.plant,
                 t,
                 &state.0,
-                &first.reference,
+                r,
                 &first.wrench,
                 &first.diagnostics,
             )?;
@@ -437,7 +487,8 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
             let h = self.config.time(k + 1, n) - t;
             let next =
                 integrator.step_with_first_stage(&state, t, h, first.tangent, |stage_t, s| {
-                    self.closed_loop(t, stage_t, s).map(|e| e.tangent)
+                    self.closed_loop(t, stage_t, s, &mut cache)
+                        .map(|e| e.tangent)
                 })?;
             if !next.is_finite() {
                 return Err(SimError::NonFinite {
@@ -461,6 +512,7 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
             mut x,
             mut z,
             output: out0,
+            reference: r0,
         } = self.start()?;
         // The delay line, allocated once per run: slot j mod (k+1) holds the command of instant j.
         let mut delay_line = vec![out0.wrench; self.config.command_delay_periods + 1];
@@ -470,7 +522,7 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
         let mut diagnostics = out0.diagnostics;
         for k in 0..=n {
             let t = self.config.time(k, n);
-            let r = self.sample(t, t)?;
+            let r = if k == 0 { r0 } else { self.sample(t, t)? };
             if k.is_multiple_of(per_period) {
                 let truth = self.plant.rigid_body(&x);
                 let measured = match &self.config.noise {

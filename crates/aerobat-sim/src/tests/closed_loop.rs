@@ -313,7 +313,9 @@ impl aerobat_core::Controller for SnapPd {
 }
 
 /// The simulator samples the reference to the controller's `reference_order` (through the
-/// `&R` blanket impl), at every stage in continuous time and once a step sampled.
+/// `&R` blanket impl): in continuous time twice a step (the midpoint stages share t + h/2, the
+/// last stage is the next step's first; the start's sample is the first row's), sampled once a
+/// step (the start's sample again serving t0).
 #[test]
 fn the_reference_is_sampled_to_the_controllers_order() {
     let plant = TestPlant::quad(0.8);
@@ -323,9 +325,8 @@ fn the_reference_is_sampled_to_the_controllers_order() {
         SimConfig::new(1e-3, 0.1).with_control_period(1e-3),
     ] {
         let continuous = config.control_period.is_none();
-        // 100 steps: 4 stages each plus the final row (continuous), or one a step plus the
-        // final row; one more for the start.
-        let expected = if continuous { 4 * 100 + 1 + 1 } else { 101 + 1 };
+        // 100 steps; the start samples t0.
+        let expected = if continuous { 1 + 2 * 100 } else { 1 + 100 };
         let spy = OrderSpy {
             inner: circle(),
             asked: std::cell::Cell::new([0, 0]),

@@ -147,7 +147,11 @@ fn metrics_without_rows_equal_metrics_from_the_rows() {
         .expect("valid config");
         let online = sim.run(&mut ()).metrics.expect("completed");
         let (rows, report) = sim.run_collect();
-        assert_eq!(report.metrics, Some(online), "the sink does not change the metrics");
+        assert_eq!(
+            report.metrics,
+            Some(online),
+            "the sink does not change the metrics"
+        );
         let mut offline = crate::MetricsAccumulator::new(config.settling_threshold);
         for row in &rows {
             offline.record(row);
@@ -157,7 +161,11 @@ fn metrics_without_rows_equal_metrics_from_the_rows() {
         for (name, a, b) in [
             ("max tilt", online.max_tilt_angle, offline.max_tilt_angle),
             ("max twist", online.max_twist_error, offline.max_twist_error),
-            ("final twist", online.final_twist_error, offline.final_twist_error),
+            (
+                "final twist",
+                online.final_twist_error,
+                offline.final_twist_error,
+            ),
         ] {
             assert!((a - b).abs() <= 4.0 * f64::EPSILON, "{name}: {a} vs {b}");
         }
