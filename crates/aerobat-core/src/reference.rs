@@ -201,7 +201,10 @@ pub enum ReferenceError {
     },
 }
 
-/// A reference trajectory the simulator and controllers can sample. Sampling must not allocate.
+/// A reference trajectory the simulator and controllers can sample. Sampling must not allocate,
+/// and must be a function of `t` (and the order) alone: the simulator reuses a sample at an
+/// identical stage time (an RK4 step's two midpoint stages, and its last stage as the next
+/// step's first).
 pub trait Reference {
     /// The complete reference at time `t` (s), of order [`ReferenceOrder::Full`].
     fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError>;

@@ -25,8 +25,8 @@
 //! the wrench of a first controller evaluation.
 
 use aerobat_core::{
-    ControlOutput, Controller, Diagnostics, Plant, Reference, ReferenceSample, RigidBodyState,
-    State, Tangent, Wrench,
+    ControlOutput, Controller, Diagnostics, FiniteCheck, Plant, Reference, ReferenceSample,
+    RigidBodyState, State, Tangent, Wrench,
 };
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -343,13 +343,23 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
     }
 
     /// The reference at `stage_t`, to the order the controller needs.
+    ///
+    /// The simulator checks what it reads itself (r_R and R_R, for rows and metrics). The rest
+    /// of the sample is the controller's input: the laws check it
+    /// ([`ControlError::NonFinite`](aerobat_core::ControlError::NonFinite) names the
+    /// reference), and the simulator checks every command a controller returns, so a
+    /// non-finite derivative cannot reach the plant or a row either way.
     #[inline]
     fn sample(&self, t: f64, stage_t: f64) -> Result<ReferenceSample, SimError> {
         let r = self
             .reference
             .sample_to_order(stage_t, self.controller.reference_order())
             .map_err(|source| SimError::Reference { t, stage_t, source })?;
-        if r.is_finite() {
+        let mut check = FiniteCheck::new();
+        check
+            .vector(r.position())
+            .vector(r.world_from_reference.matrix());
+        if check.all_finite() {
             Ok(r)
         } else {
             Err(SimError::Reference {
