@@ -45,6 +45,7 @@ impl AttitudeError {
     ///
     /// Fails with `ControlError::Singular { singularity: AntipodalThrust, margin: 1 + D_zᶻ }`
     /// when 1 + D_zᶻ ≤ `min_margin`, and with `ControlError::NonFinite` on non-finite input.
+    #[inline(always)]
     pub fn new(
         x: &RigidBodyState,
         r: &ReferenceSample,
@@ -138,6 +139,7 @@ impl AttitudeError {
 /// Checks the inputs of a law for NaN and ∞ (the state, the controller state `z` and the
 /// reference sample), naming the first offending one. The fast path is one branch-free
 /// [`FiniteCheck`] over everything.
+#[inline(always)]
 pub(crate) fn check_finite(
     x: &RigidBodyState,
     z: &[f64],
@@ -206,6 +208,7 @@ pub struct Inversion {
 /// # Ok::<(), aerobat_core::ControlError>(())
 /// ```
 #[must_use]
+#[inline(always)]
 pub fn invert(
     x: &RigidBodyState,
     attitude: &AttitudeError,

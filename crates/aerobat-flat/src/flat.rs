@@ -80,7 +80,7 @@ pub struct FlatReference<T> {
 }
 
 /// The thrust axis jet ē_z..ē_z⁽ᴺ⁻¹⁾ and the jet of ‖a‖ for a = r̈ − g, or the free-fall error.
-#[inline]
+#[inline(always)]
 pub(crate) fn thrust_axis<const N: usize>(
     jet: &PositionJet,
     gravity_world: &Vector3<f64>,
