@@ -303,6 +303,11 @@ fn bench_controllers(c: &mut Criterion) {
         "euler",
         &EulerCascade::new(params, EulerGains::default()),
     );
+}
+
+/// The campaign rows first: the CSV flights leave megabytes of dirty pages whose write-back
+/// takes the second core for a while, which a 2-thread run measured after them would pay.
+fn bench_campaigns(c: &mut Criterion) {
     bench_campaign(c, &dynamic());
 }
 
@@ -316,6 +321,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = benches;
     config = config();
-    targets = bench_rk4, bench_controllers
+    targets = bench_campaigns, bench_rk4, bench_controllers
 }
 criterion_main!(benches);

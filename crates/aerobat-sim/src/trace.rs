@@ -478,9 +478,10 @@ impl<S: TraceSink> TraceSink for Decimate<S> {
 }
 
 /// Writes rows as CSV: the header row [`COLUMNS`], then one line per row. Numbers are written
-/// with Rust's shortest round-trip formatting (`{}`, or `{:e}` outside 1e-5 ≤ |v| < 1e16 so
-/// that tiny and huge values stay short), so parsing a field gives back the same `f64` bit for
-/// bit. Writing a row allocates nothing.
+/// with their shortest round-trip digits (Ryū, exponent notation for tiny and huge values), so
+/// parsing a field gives back the same `f64` bit for bit. A row is formatted into a line buffer
+/// the writer owns and reuses, then handed to the `BufWriter` in one call: writing a row
+/// allocates nothing once the buffer has grown to the longest line.
 ///
 /// # Example
 /// ```
@@ -499,14 +500,19 @@ impl<S: TraceSink> TraceSink for Decimate<S> {
 #[derive(Debug)]
 pub struct CsvTraceWriter<W: Write> {
     out: std::io::BufWriter<W>,
+    /// The line being formatted (41 numbers of at most 24 bytes, commas, newline).
+    line: Vec<u8>,
 }
 
 impl<W: Write> CsvTraceWriter<W> {
     /// Wraps `writer` in a buffer and writes the header row.
     pub fn new(writer: W) -> Result<Self, SimError> {
-        let mut out = std::io::BufWriter::new(writer);
+        let mut out = std::io::BufWriter::with_capacity(1 << 16, writer);
         write_header(&mut out).map_err(|e| SimError::from_io(&e))?;
-        Ok(Self { out })
+        Ok(Self {
+            out,
+            line: Vec::with_capacity(COLUMN_COUNT * 25 + 1),
+        })
     }
 
     /// Flushes and returns the underlying writer.
@@ -527,32 +533,37 @@ fn write_header<W: Write>(out: &mut W) -> std::io::Result<()> {
     out.write_all(b"\n")
 }
 
-/// Writes `v` so that `str::parse::<f64>` returns it exactly: the shortest round-trip digits
+/// Appends `v` so that `str::parse::<f64>` returns it exactly: the shortest round-trip digits
 /// (Ryū), `0`/`-0` for zeros and `NaN`/`inf`/`-inf` for non-finite values. Ryū formats a number in
 /// ≈ 20 ns where `Display` takes several times that, which matters at 41 columns per row.
-fn write_f64<W: Write>(out: &mut W, v: f64) -> std::io::Result<()> {
+fn push_f64(line: &mut Vec<u8>, v: f64) {
     if v == 0.0 {
-        out.write_all(if v.is_sign_negative() { b"-0" } else { b"0" })
+        line.extend_from_slice(if v.is_sign_negative() { b"-0" } else { b"0" });
     } else if v.is_finite() {
         let mut buffer = ryu::Buffer::new();
-        out.write_all(buffer.format_finite(v).as_bytes())
+        line.extend_from_slice(buffer.format_finite(v).as_bytes());
+    } else if v.is_nan() {
+        line.extend_from_slice(b"NaN");
+    } else if v > 0.0 {
+        line.extend_from_slice(b"inf");
     } else {
-        write!(out, "{v}")
+        line.extend_from_slice(b"-inf");
     }
 }
 
 impl<W: Write> TraceSink for CsvTraceWriter<W> {
     fn record(&mut self, row: &TraceRow) -> Result<(), SimError> {
-        let write = |out: &mut std::io::BufWriter<W>| -> std::io::Result<()> {
-            for (i, v) in row.columns().into_iter().enumerate() {
-                if i > 0 {
-                    out.write_all(b",")?;
-                }
-                write_f64(out, v)?;
+        let line = &mut self.line;
+        line.clear();
+        let columns = row.columns();
+        for (i, &v) in columns.iter().enumerate() {
+            if i > 0 {
+                line.push(b',');
             }
-            out.write_all(b"\n")
-        };
-        write(&mut self.out).map_err(|e| SimError::from_io(&e))
+            push_f64(line, v);
+        }
+        line.push(b'\n');
+        self.out.write_all(line).map_err(|e| SimError::from_io(&e))
     }
 
     fn finish(&mut self) -> Result<(), SimError> {
