@@ -226,10 +226,12 @@ where
 }
 
 /// Flights take milliseconds: 10 flat samples (equal iteration counts) keep a row near 2 s.
+/// Flights: 20 samples over 4 s, so that the median rides out the bursts of a shared VM.
 fn flight_settings(group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>) {
     group
         .sampling_mode(SamplingMode::Flat)
-        .sample_size(10)
+        .sample_size(20)
+        .measurement_time(Duration::from_secs(4))
         .throughput(Throughput::Elements(10_000));
 }
 

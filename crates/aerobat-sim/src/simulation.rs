@@ -524,26 +524,39 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
             output: out0,
             reference: r0,
         } = self.start()?;
-        // The delay line, allocated once per run: slot j mod (k+1) holds the command of instant j.
+        // The delay line, allocated once per run: slot j mod (k+1) holds the command of instant j;
+        // `slot` is j mod (k+1), advanced without a division.
         let mut delay_line = vec![out0.wrench; self.config.command_delay_periods + 1];
+        let mut slot = 0;
         let mut rng =
             Xoshiro256PlusPlus::seed_from_u64(self.config.noise.map_or(0, |noise| noise.seed));
         let mut held = out0.wrench;
         let mut diagnostics = out0.diagnostics;
+        // Steps until the next control instant (k is one exactly when this is 0).
+        let mut until_control = 0;
         for k in 0..=n {
             let t = self.config.time(k, n);
             let r = if k == 0 { r0 } else { self.sample(t, t)? };
-            if k.is_multiple_of(per_period) {
+            let control_instant = until_control == 0;
+            until_control = if control_instant {
+                per_period - 1
+            } else {
+                until_control - 1
+            };
+            if control_instant {
                 let truth = self.plant.rigid_body(&x);
                 let measured = match &self.config.noise {
                     Some(noise) => crate::random::measure(&truth, noise, &mut rng),
                     None => truth,
                 };
                 let out = self.control(t, t, &measured, &z, &r)?;
-                let j = k / per_period;
-                let len = delay_line.len();
-                delay_line[j % len] = out.wrench;
-                held = delay_line[(j + 1) % len];
+                delay_line[slot] = out.wrench;
+                slot = if slot + 1 == delay_line.len() {
+                    0
+                } else {
+                    slot + 1
+                };
+                held = delay_line[slot];
                 diagnostics = out.diagnostics;
                 if k < n {
                     let z_next = self.controller.advance_held(&z, &out, period);
