@@ -104,7 +104,8 @@ pub trait Controller {
     fn initial_state(&self, t: f64, x: &RigidBodyState, r: &ReferenceSample) -> Self::State;
     /// The least [`ReferenceOrder`] `evaluate` needs; the simulator samples the reference to
     /// this order. The default, `Full`, is always safe; a law that reads no more than r_R⁽⁴⁾
-    /// and ω̄̇_R says `Snap` and halves the cost of sampling.
+    /// and ω̄̇_R says `Snap` and halves the cost of sampling. A law handed a sample of lower
+    /// order than it declared should return [`ControlError::ReferenceOrder`].
     fn reference_order(&self) -> ReferenceOrder {
         ReferenceOrder::Full
     }

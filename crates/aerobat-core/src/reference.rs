@@ -213,6 +213,18 @@ pub trait Reference {
     /// the [`Controller::reference_order`](crate::Controller::reference_order) of the law it
     /// runs). The default returns the full [`Reference::sample`]; references that can stop
     /// early override it.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_core::{Reference, ReferenceOrder, ReferenceSample, standard_gravity};
+    /// use nalgebra::Vector3;
+    /// let hover = ReferenceSample::hover(0.0, Vector3::new(0.0, 0.0, 1.0), 0.0, standard_gravity());
+    /// // A reference may answer with more than was asked for: a constant sample has its own order.
+    /// let r = hover.sample_to_order(2.0, ReferenceOrder::Snap)?;
+    /// assert!(r.order >= ReferenceOrder::Snap);
+    /// assert_eq!(r.t, 2.0);
+    /// # Ok::<(), aerobat_core::ReferenceError>(())
+    /// ```
     fn sample_to_order(
         &self,
         t: f64,

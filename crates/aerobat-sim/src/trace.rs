@@ -366,6 +366,14 @@ pub trait TraceSink {
     fn record(&mut self, row: &TraceRow) -> Result<(), SimError>;
     /// Whether this sink uses rows at all. `false` (only `()`, and wrappers of it) lets the
     /// simulator skip building them; the run's metrics are computed either way.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_sim::{Decimate, TraceRow, TraceSink};
+    /// assert!(!().keeps_rows());
+    /// assert!(Vec::<TraceRow>::new().keeps_rows());
+    /// assert!(!Decimate::new((), 10).keeps_rows());
+    /// ```
     fn keeps_rows(&self) -> bool {
         true
     }
