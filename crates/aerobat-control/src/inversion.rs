@@ -125,14 +125,16 @@ impl AttitudeError {
         self.reference_from_body.matrix()[(2, 2)]
     }
 
-    /// The tilt error α = ∠(ē_z, e_z) = atan2(√((D_zˣ)² + (D_zʸ)²), D_zᶻ) ∈ [0, π], rad
-    /// (accurate near 0 and π, where arccos D_zᶻ is not).
+    /// The tilt error α = ∠(ē_z, e_z) ∈ [0, π), rad, as 2·atan(s/(1 + D_zᶻ)) with
+    /// s = √((D_zˣ)² + (D_zʸ)²) and the decomposition's cancellation-free margin 1 + D_zᶻ
+    /// (tan(α/2) = sin α/(1 + cos α)): accurate near 0 and π, where arccos D_zᶻ is not, and one
+    /// `atan` instead of an `atan2` on every evaluation.
     #[must_use]
     #[inline]
     pub fn tilt_angle(&self) -> f64 {
         let m = self.reference_from_body.matrix();
         let (x, y) = (m[(0, 2)], m[(1, 2)]);
-        f64::atan2((x * x + y * y).sqrt(), m[(2, 2)])
+        2.0 * ((x * x + y * y).sqrt() * self.tilt_twist.inv_margin()).atan()
     }
 }
 

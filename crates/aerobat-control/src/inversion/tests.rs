@@ -315,3 +315,46 @@ fn synthetic_reference_is_self_consistent() {
         assert!((fd_derivative(s, t0, 1e-2, 2) - r.specific_thrust[2]).abs() < 1e-6);
     }
 }
+
+/// The tilt angle 2·atan(s/(1 + D_zᶻ)) against the exact tilt α of D = exp(α·n)·Rz(0.3) with a
+/// horizontal axis n, to 8 ulp relative from 1e-12 rad to π − 1e-7, and against the atan2 form.
+#[test]
+fn tilt_angle_is_accurate_from_zero_to_near_pi() {
+    let r = ReferenceSample::hover(0.0, Vector3::zeros(), 0.4, aerobat_core::standard_gravity());
+    let angles = [
+        1e-12,
+        1e-9,
+        1e-6,
+        1e-3,
+        0.3,
+        1.0,
+        std::f64::consts::FRAC_PI_2,
+        2.5,
+        3.0,
+        std::f64::consts::PI - 1e-4,
+        std::f64::consts::PI - 1e-7,
+    ];
+    for &alpha in &angles {
+        for &psi in &[0.0, 0.7, -2.0] {
+            let n = Vector3::new(f64::cos(psi), f64::sin(psi), 0.0);
+            let d = exp(&(n * alpha)) * aerobat_so3::rot_z(0.3);
+            let x = RigidBodyState::new(
+                Vector3::zeros(),
+                Vector3::zeros(),
+                r.world_from_reference * d,
+                Vector3::zeros(),
+            );
+            let attitude = AttitudeError::new(&x, &r, 1e-30).expect("regular");
+            let tilt = attitude.tilt_angle();
+            let m = attitude.reference_from_body().matrix();
+            let atan2_form = f64::atan2(m[(0, 2)].hypot(m[(1, 2)]), m[(2, 2)]);
+            // Relative accuracy at every angle (the atan2 form agrees to the same).
+            let tolerance = 8.0 * f64::EPSILON * alpha;
+            assert!((tilt - alpha).abs() <= tolerance, "α = {alpha}: {tilt}");
+            assert!(
+                (tilt - atan2_form).abs() <= tolerance,
+                "α = {alpha}: {atan2_form}"
+            );
+        }
+    }
+}
