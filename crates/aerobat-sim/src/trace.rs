@@ -129,6 +129,12 @@ impl HalfTurn {
         Self { sin, cos }
     }
 
+    /// cos θ.
+    #[inline]
+    pub(crate) fn cos(&self) -> f64 {
+        self.cos
+    }
+
     /// θ = atan2(sin, cos).
     #[inline]
     pub(crate) fn angle(&self) -> f64 {
@@ -146,15 +152,15 @@ impl HalfTurn {
 
 /// The ground-truth errors of an instant, from the true state and the reference: d = r − r_R,
 /// d̄ = R_Rᵀ d, and from D = R_Rᵀ R the tilt α (as a [`HalfTurn`] from
-/// (‖(D_zˣ, D_zʸ)‖, D_zᶻ)), the twist δ of D = P·Δ (as its (sin, cos) pair; δ = 0 where
-/// undefined, at α = π) and D_zᶻ. No `atan2`: the angles are taken only where a row is built.
+/// (‖(D_zˣ, D_zʸ)‖, D_zᶻ), so D_zᶻ is its cosine), the twist δ of D = P·Δ (as its (sin, cos)
+/// pair; δ = 0 where undefined, at α = π). No `atan2`: the angles are taken only where a row is
+/// built.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct TrueError {
     pub(crate) position_error_world: Vector3<f64>,
     pub(crate) position_error_reference: Vector3<f64>,
     pub(crate) tilt: HalfTurn,
     pub(crate) twist: TwistComponents,
-    pub(crate) thrust_axis_alignment: f64,
 }
 
 impl TrueError {
@@ -175,7 +181,6 @@ impl TrueError {
             position_error_reference,
             tilt,
             twist,
-            thrust_axis_alignment: dm[(2, 2)],
         }
     }
 }
@@ -259,7 +264,7 @@ impl TraceRow {
             position_error_reference: error.position_error_reference,
             tilt_angle: error.tilt.angle(),
             twist_angle: error.twist.angle(),
-            thrust_axis_alignment: error.thrust_axis_alignment,
+            thrust_axis_alignment: error.tilt.cos(),
             wrench_cmd: *wrench_cmd,
             rotor_forces: actuation.rotor_forces,
             saturation: actuation.saturation,
