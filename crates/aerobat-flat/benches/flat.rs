@@ -137,7 +137,8 @@ fn bench_samples(c: &mut Criterion) {
         bench_sample(&mut group, "figure_eight", &eight, order);
         bench_sample(&mut group, "paper_cycloid", &cycloid, order);
         if order == ReferenceOrder::Full {
-            // The minimal-rotation heading always samples in full.
+            // At snap order the minimal-rotation heading costs what it does in full (its transport
+            // needs ē_z to order 4), so it has one row.
             bench_sample(
                 &mut group,
                 "paper_cycloid_minimal_rotation",

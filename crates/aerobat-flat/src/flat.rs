@@ -245,7 +245,7 @@ impl<T: PositionTrajectory> FlatReference<T> {
     /// The sample at `t`, complete at least up to `order`, with its margins: at
     /// [`ReferenceOrder::Snap`] the flatness map carries ē_z to its second derivative instead of
     /// its fourth (ω̄̈_R and ω̄⃛_R are left zero; the position jet is always complete). The
-    /// minimal-rotation heading always returns the full sample (its cost is the transport).
+    /// minimal-rotation heading saves little at `Snap`: its transport needs ē_z to order 4.
     ///
     /// # Example
     /// ```
@@ -264,11 +264,9 @@ impl<T: PositionTrajectory> FlatReference<T> {
         t: f64,
         order: ReferenceOrder,
     ) -> Result<FlatSample, ReferenceError> {
-        match (order, &self.state) {
-            (ReferenceOrder::Snap, HeadingState::Velocity | HeadingState::Fixed(_)) => {
-                self.sample_jets::<3, 2>(t)
-            }
-            _ => self.sample_jets::<5, 4>(t),
+        match order {
+            ReferenceOrder::Snap => self.sample_jets::<3, 2>(t),
+            ReferenceOrder::Full => self.sample_jets::<5, 4>(t),
         }
     }
 

@@ -1378,3 +1378,39 @@ fn optimized_sampling_matches_the_matrix_oracle() {
     check_against_oracle("line", &line, x);
     check_against_oracle("hover", &Hover::new(Vector3::new(0.0, 0.0, 1.0)), x);
 }
+
+/// The minimal-rotation heading at snap order: the same attitude, ω̄_R, ω̄̇_R and specific thrust
+/// as the full sample, bit for bit (the transport always runs on ē_z to order 4), zeros above.
+#[test]
+fn minimal_rotation_snap_samples_agree_with_full_ones() {
+    let reference = FlatReference::new(
+        PaperCycloid::default(),
+        Heading::MinimalRotation {
+            initial_direction_world: Vector3::x(),
+            span: None,
+        },
+        standard_gravity(),
+    )
+    .expect("valid");
+    let (t0, t1) = PaperCycloid::default().time_span();
+    for i in 0..=50 {
+        let t = t0 + (t1 - t0) * f64::from(i) / 50.0;
+        let full = reference.sample(t).expect("regular");
+        let snap = reference
+            .sample_to_order(t, ReferenceOrder::Snap)
+            .expect("regular");
+        assert_eq!(snap.order, ReferenceOrder::Snap);
+        assert_eq!(snap.position_derivatives, full.position_derivatives);
+        assert_eq!(
+            snap.world_from_reference, full.world_from_reference,
+            "t = {t}"
+        );
+        assert_eq!(
+            snap.omega_derivatives[..2],
+            full.omega_derivatives[..2],
+            "t = {t}"
+        );
+        assert_eq!(snap.omega_derivatives[2..], [Vector3::zeros(); 2]);
+        assert_eq!(snap.specific_thrust, full.specific_thrust);
+    }
+}
