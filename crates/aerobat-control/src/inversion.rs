@@ -2,7 +2,7 @@
 //! decomposition and rates ([`AttitudeError`]), the inversion of a commanded r⁽⁴⁾ and δ̈ into
 //! the body angular acceleration ω̇ and ξ̇₂ = f̈/m ([`invert`], NOTES "One inversion shared by both
 //! controllers"), the static feedback (15) τ = Θω̇ + ω × Θω, and the transport of derivatives
-//! between the world and the moving reference frame (R_Rᵀ d⁽ⁿ⁾ = Σ C(n,k) M_k d̄⁽ⁿ⁻ᵏ⁾).
+//! between the world and the moving reference frame (R_Rᵀ d⁽ⁿ⁾ = Σ C(n,k) M_k d̄⁽ⁿ⁻ᵏ⁾, `Transport`).
 
 use aerobat_core::{
     ControlError, FiniteCheck, ReferenceSample, RigidBodyParams, RigidBodyState, Singularity,
@@ -267,48 +267,91 @@ pub fn torque_for(
     theta * angular_acceleration_body + omega_body.cross(&(theta * omega_body))
 }
 
-/// Binomial coefficients C(j, i) for j, i ≤ 3.
-const BINOMIAL: [[f64; 4]; 4] = [
-    [1.0, 0.0, 0.0, 0.0],
-    [1.0, 1.0, 0.0, 0.0],
-    [1.0, 2.0, 1.0, 0.0],
-    [1.0, 3.0, 3.0, 1.0],
-];
-
-/// Reference coordinates of the `ORDER`-th world derivative of a vector given in reference
-/// coordinates: with d = R_R d̄ and `jet` = (d̄, d̄̇, …, d̄⁽⁴⁾), returns
-/// R_Rᵀ d⁽ⁿ⁾ = Tⁿ d̄ = Σ_k C(n,k) M_k d̄⁽ⁿ⁻ᵏ⁾, n = `ORDER` ≤ 4, where T = d/dt + ω̄_R × is the
-/// transport operator and `omega` = (ω̄_R, ω̄̇_R, ω̄̈_R, ω̄⃛_R). Entries of `jet` above `ORDER`
-/// are ignored.
+/// The transport of derivatives from the moving reference frame to the world, order by order:
+/// with d = R_R d̄ and the jet (d̄, d̄̇, …) known up to some order, the reference coordinates of
+/// the world derivatives R_Rᵀ d⁽ⁿ⁾ = Tⁿ d̄ = Σ_k C(n,k) M_k d̄⁽ⁿ⁻ᵏ⁾ (n = 2, 3, 4), where
+/// T = d/dt + ω̄_R × is the transport operator and `omega` = (ω̄_R, ω̄̇_R, ω̄̈_R, ω̄⃛_R).
 ///
-/// One application of T maps a jet (v, v̇, …) to (Tv)⁽ʲ⁾ = v⁽ʲ⁺¹⁾ + Σᵢ C(j,i) ω̄⁽ⁱ⁾ × v⁽ʲ⁻ⁱ⁾.
-/// The order is a constant so that the loops unroll and their bounds checks vanish.
-#[must_use]
-#[inline]
-pub(crate) fn transport<const ORDER: usize>(
-    omega: &[Vector3<f64>; 4],
-    jet: &[Vector3<f64>; 5],
-) -> Vector3<f64> {
-    const {
-        assert!(
-            ORDER <= 4,
-            "the transport is implemented up to the 4th derivative"
-        )
-    };
-    let mut current = *jet;
-    for level in 0..ORDER {
-        let len = ORDER - level;
-        let mut next = [Vector3::zeros(); 5];
-        for (j, slot) in next.iter_mut().enumerate().take(len) {
-            let mut acc = current[j + 1];
-            for i in 0..=j {
-                acc += omega[i].cross(&current[j - i]) * BINOMIAL[j][i];
-            }
-            *slot = acc;
-        }
-        current = next;
+/// One application of T maps a jet (v, v̇, …) to (Tv)⁽ʲ⁾ = v⁽ʲ⁺¹⁾ + Σᵢ C(j,i) ω̄⁽ⁱ⁾ × v⁽ʲ⁻ⁱ⁾. The
+/// quasi-static law learns d̄⁽ⁿ⁾ only after it knows Tⁿd̄ − d̄⁽ⁿ⁾ (the force balance of each
+/// order solves for it), so the jets A = Td̄, B = T²d̄, C = T³d̄ are kept as partial sums and
+/// completed as each d̄⁽ⁿ⁾ arrives: every cross product is formed once, 20 in all for the three
+/// orders against 34 for three separate applications of Tⁿ.
+pub(crate) struct Transport<'a> {
+    omega: &'a [Vector3<f64>; 4],
+    /// d̄, d̄̇, d̄̈.
+    u: [Vector3<f64>; 3],
+    /// A⁽⁰⁾ = (Td̄)⁽⁰⁾, complete.
+    a0: Vector3<f64>,
+    /// A⁽¹⁾ without d̄̈, then complete.
+    a1: Vector3<f64>,
+    /// A⁽²⁾ without d̄⁽³⁾.
+    a2_partial: Vector3<f64>,
+    /// ω̄ × A⁽⁰⁾.
+    w0_a0: Vector3<f64>,
+    /// B⁽⁰⁾ = (T²d̄)⁽⁰⁾, complete.
+    b0: Vector3<f64>,
+    /// B⁽¹⁾ without d̄⁽³⁾.
+    b1_partial: Vector3<f64>,
+    /// C⁽⁰⁾ = (T³d̄)⁽⁰⁾ without d̄⁽³⁾.
+    c0_partial: Vector3<f64>,
+}
+
+impl<'a> Transport<'a> {
+    /// Starts from d̄ and d̄̇; returns the transport and T²d̄ − d̄̈ (what the second-order force
+    /// balance needs besides d̄̈).
+    #[inline(always)]
+    pub(crate) fn start(
+        omega: &'a [Vector3<f64>; 4],
+        u0: &Vector3<f64>,
+        u1: &Vector3<f64>,
+    ) -> (Self, Vector3<f64>) {
+        let [w0, w1, ..] = omega;
+        let a0 = u1 + w0.cross(u0);
+        let a1_partial = w0.cross(u1) + w1.cross(u0);
+        let w0_a0 = w0.cross(&a0);
+        let t2_partial = a1_partial + w0_a0;
+        let transport = Self {
+            omega,
+            u: [*u0, *u1, Vector3::zeros()],
+            a0,
+            a1: a1_partial,
+            a2_partial: Vector3::zeros(),
+            w0_a0,
+            b0: Vector3::zeros(),
+            b1_partial: Vector3::zeros(),
+            c0_partial: Vector3::zeros(),
+        };
+        (transport, t2_partial)
     }
-    current[0]
+
+    /// Adds d̄̈; returns T³d̄ − d̄⁽³⁾.
+    #[inline(always)]
+    pub(crate) fn second(&mut self, u2: &Vector3<f64>) -> Vector3<f64> {
+        let [w0, w1, w2, _] = self.omega;
+        let [u0, u1, _] = self.u;
+        self.u[2] = *u2;
+        self.a1 += u2;
+        self.b0 = self.a1 + self.w0_a0;
+        self.a2_partial = w0.cross(u2) + w1.cross(&u1) * 2.0 + w2.cross(&u0);
+        self.b1_partial = self.a2_partial + w0.cross(&self.a1) + w1.cross(&self.a0);
+        self.c0_partial = self.b1_partial + w0.cross(&self.b0);
+        self.c0_partial
+    }
+
+    /// With d̄⁽³⁾ and d̄⁽⁴⁾, returns T⁴d̄ = R_Rᵀ d⁽⁴⁾.
+    #[inline(always)]
+    pub(crate) fn fourth(&self, u3: &Vector3<f64>, u4: &Vector3<f64>) -> Vector3<f64> {
+        let [w0, w1, w2, w3] = self.omega;
+        let [u0, u1, u2] = &self.u;
+        let a2 = self.a2_partial + u3;
+        let b1 = self.b1_partial + u3;
+        let c0 = self.c0_partial + u3;
+        let a3 = u4 + w0.cross(u3) + w1.cross(u2) * 3.0 + w2.cross(u1) * 3.0 + w3.cross(u0);
+        let b2 = a3 + w0.cross(&a2) + w1.cross(&self.a1) * 2.0 + w2.cross(&self.a0);
+        let c1 = b2 + w0.cross(&b1) + w1.cross(&self.b0);
+        c1 + w0.cross(&c0)
+    }
 }
 
 #[cfg(test)]

@@ -10,7 +10,7 @@ use aerobat_core::{
 use nalgebra::{Rotation3, Vector2, Vector3};
 
 use crate::gains::QuasiStaticGains;
-use crate::inversion::{AttitudeError, check_finite, invert, torque_for, transport};
+use crate::inversion::{AttitudeError, Transport, check_finite, invert, torque_for};
 use crate::thresholds::Thresholds;
 
 /// The quasi-static feedback (§4.2).
@@ -178,7 +178,7 @@ impl QuasiStaticFeedback {
         // 2. (21a) and the force balance: R_Rᵀ(r̈_R − g) + d̄̈ + K₂ = D_z ξ₁.
         let dz2 = along.command(&[jet[0].z, jet[1].z]);
         let a2 = reference_from_world * (rd[2] - r.gravity_world);
-        let k2 = transport::<2>(omega, &jet);
+        let (mut transport, k2) = Transport::start(omega, &jet[0], &jet[1]);
         let xi1 = (a2.z + dz2 + k2.z) * inv_dzz;
         if !xi1.is_finite() {
             return Err(ControlError::NonFinite {
@@ -197,7 +197,7 @@ impl QuasiStaticFeedback {
         let u = frame.frame_from_body * Vector3::new(w.y, -w.x, 0.0);
         let dz3 = -(lz[1] * jet[2].z + lz[0] * jet[1].z);
         let a3 = reference_from_world * rd[3];
-        let k3 = transport::<3>(omega, &jet);
+        let k3 = transport.second(&jet[2]);
         let xi2 = (a3.z + dz3 + k3.z - u.z * xi1) * inv_dzz;
         jet[3] = Vector3::new(
             u.x * xi1 + d_z.x * xi2 - a3.x - k3.x,
@@ -213,7 +213,7 @@ impl QuasiStaticFeedback {
             + l[0].component_mul(&lateral(0)));
         let dz4 = -(lz[1] * jet[3].z + lz[0] * jet[2].z);
         jet[4] = Vector3::new(d4_lateral.x, d4_lateral.y, dz4);
-        let snap = rd[4] + frame.world_from_frame * transport::<4>(omega, &jet);
+        let snap = rd[4] + frame.world_from_frame * transport.fourth(&jet[3], &jet[4]);
         let delta = tt.twist();
         let delta_ddot = self.gains.twist().command(&[delta, attitude.twist_rate()]);
         let inv = invert(x, attitude, &Vector2::new(xi1, xi2), &snap, delta_ddot);

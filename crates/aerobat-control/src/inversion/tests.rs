@@ -9,7 +9,7 @@ use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-use super::{AttitudeError, invert, transport};
+use super::{AttitudeError, Transport, invert};
 use crate::tests::support::{
     SyntheticReference, fd_derivative, random_reference, random_vector, transport_matrices,
 };
@@ -258,19 +258,22 @@ fn transport_matches_the_explicit_matrices_and_finite_differences() {
             [1.0, 3.0, 3.0, 1.0, 0.0],
             [1.0, 4.0, 6.0, 4.0, 1.0],
         ];
-        for n in 0..=4 {
-            let expected: Vector3<f64> = (0..=n).map(|k| m[k] * jet[n - k] * binomial[n][k]).sum();
-            let w = &r.omega_derivatives;
-            let got = match n {
-                0 => transport::<0>(w, &jet),
-                1 => transport::<1>(w, &jet),
-                2 => transport::<2>(w, &jet),
-                3 => transport::<3>(w, &jet),
-                _ => transport::<4>(w, &jet),
-            };
+        let expected: [Vector3<f64>; 5] =
+            core::array::from_fn(|n| (0..=n).map(|k| m[k] * jet[n - k] * binomial[n][k]).sum());
+        // The incremental transport, fed the jet order by order as the quasi-static law does.
+        let w = &r.omega_derivatives;
+        let (mut transport, t2_partial) = Transport::start(w, &jet[0], &jet[1]);
+        let t3_partial = transport.second(&jet[2]);
+        let got = [
+            t2_partial + jet[2],
+            t3_partial + jet[3],
+            transport.fourth(&jet[3], &jet[4]),
+        ];
+        for (n, got) in (2..=4).zip(got) {
             assert!(
-                (got - expected).norm() < 1e-12 * expected.norm().max(1.0),
-                "order {n}: {got} vs {expected}"
+                (got - expected[n]).norm() < 1e-12 * expected[n].norm().max(1.0),
+                "order {n}: {got} vs {}",
+                expected[n]
             );
         }
     }
