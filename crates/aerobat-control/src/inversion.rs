@@ -134,7 +134,7 @@ impl AttitudeError {
     pub fn tilt_angle(&self) -> f64 {
         let m = self.reference_from_body.matrix();
         let (x, y) = (m[(0, 2)], m[(1, 2)]);
-        2.0 * ((x * x + y * y).sqrt() * self.tilt_twist.inv_margin()).atan()
+        2.0 * libm::atan((x * x + y * y).sqrt() * self.tilt_twist.inv_margin())
     }
 }
 

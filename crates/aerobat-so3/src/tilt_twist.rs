@@ -74,7 +74,7 @@ impl TwistComponents {
     #[must_use]
     #[inline]
     pub fn angle(&self) -> f64 {
-        wrap_half_open(f64::atan2(self.sin, self.cos))
+        wrap_half_open(libm::atan2(self.sin, self.cos))
     }
 }
 
@@ -223,7 +223,7 @@ impl TiltTwist {
         if !(margin > MIN_MARGIN) {
             return Err(So3Error::Singular { margin });
         }
-        let wrapped = wrap_half_open(f64::atan2(delta.sin(), delta.cos()));
+        let wrapped = wrap_half_open(libm::atan2(delta.sin(), delta.cos()));
         Ok(Self {
             d_z: d_z.into_inner(),
             delta: wrapped,
