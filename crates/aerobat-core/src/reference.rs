@@ -233,6 +233,34 @@ pub trait Reference {
         let _ = order;
         self.sample(t)
     }
+
+    /// Writes the reference at time `t` (s), complete at least up to `order`, into `out`: the
+    /// same sample as [`Reference::sample_to_order`] (the default is exactly
+    /// `*out = self.sample_to_order(t, order)?`), for callers that keep a sample buffer — the
+    /// simulator's stage cache. A reference that fills `out` in place saves moving the
+    /// 392-byte sample through a `Result`. On error `out` is unspecified (possibly partly
+    /// written) and must not be used as a sample.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_core::{Reference, ReferenceOrder, ReferenceSample, standard_gravity};
+    /// use nalgebra::Vector3;
+    /// let hover = ReferenceSample::hover(0.0, Vector3::new(0.0, 0.0, 1.0), 0.0, standard_gravity());
+    /// let mut buffer = hover;
+    /// hover.sample_into(2.0, ReferenceOrder::Full, &mut buffer)?;
+    /// assert_eq!(buffer, hover.sample(2.0)?);
+    /// # Ok::<(), aerobat_core::ReferenceError>(())
+    /// ```
+    #[inline]
+    fn sample_into(
+        &self,
+        t: f64,
+        order: ReferenceOrder,
+        out: &mut ReferenceSample,
+    ) -> Result<(), ReferenceError> {
+        *out = self.sample_to_order(t, order)?;
+        Ok(())
+    }
 }
 
 impl<R: Reference + ?Sized> Reference for &R {
@@ -246,6 +274,14 @@ impl<R: Reference + ?Sized> Reference for &R {
     ) -> Result<ReferenceSample, ReferenceError> {
         (**self).sample_to_order(t, order)
     }
+    fn sample_into(
+        &self,
+        t: f64,
+        order: ReferenceOrder,
+        out: &mut ReferenceSample,
+    ) -> Result<(), ReferenceError> {
+        (**self).sample_into(t, order, out)
+    }
 }
 
 impl<R: Reference + ?Sized> Reference for Box<R> {
@@ -258,6 +294,14 @@ impl<R: Reference + ?Sized> Reference for Box<R> {
         order: ReferenceOrder,
     ) -> Result<ReferenceSample, ReferenceError> {
         (**self).sample_to_order(t, order)
+    }
+    fn sample_into(
+        &self,
+        t: f64,
+        order: ReferenceOrder,
+        out: &mut ReferenceSample,
+    ) -> Result<(), ReferenceError> {
+        (**self).sample_into(t, order, out)
     }
 }
 

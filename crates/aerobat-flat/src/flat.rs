@@ -239,7 +239,7 @@ impl<T: PositionTrajectory> FlatReference<T> {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn sample_with_margins(&self, t: f64) -> Result<FlatSample, ReferenceError> {
-        self.sample_jets::<5, 4>(t)
+        self.sample_with_margins_to_order(t, ReferenceOrder::Full)
     }
 
     /// The sample at `t`, complete at least up to `order`, with its margins: at
@@ -264,19 +264,38 @@ impl<T: PositionTrajectory> FlatReference<T> {
         t: f64,
         order: ReferenceOrder,
     ) -> Result<FlatSample, ReferenceError> {
+        let mut reference = ReferenceSample::hover(0.0, Vector3::zeros(), 0.0, self.gravity_world);
+        let (free_fall_margin, heading_margin) = self.fill(t, order, &mut reference)?;
+        Ok(FlatSample {
+            reference,
+            free_fall_margin,
+            heading_margin,
+        })
+    }
+
+    /// Writes the sample at `t` of at least `order` into `out` (every field); returns the
+    /// free-fall and heading margins.
+    #[inline]
+    fn fill(
+        &self,
+        t: f64,
+        order: ReferenceOrder,
+        out: &mut ReferenceSample,
+    ) -> Result<(f64, Option<f64>), ReferenceError> {
         match order {
-            ReferenceOrder::Snap => self.sample_jets::<3, 2>(t),
-            ReferenceOrder::Full => self.sample_jets::<5, 4>(t),
+            ReferenceOrder::Snap => self.fill_jets::<3, 2>(t, out),
+            ReferenceOrder::Full => self.fill_jets::<5, 4>(t, out),
         }
     }
 
-    /// The sample with the thrust-axis jet to order N − 1 (N = 5: full, N = 3: snap) and
-    /// M = N − 1 angular-velocity derivatives.
+    /// [`FlatReference::fill`] with the thrust-axis jet to order N − 1 (N = 5: full, N = 3:
+    /// snap) and M = N − 1 angular-velocity derivatives.
     #[inline(always)]
-    fn sample_jets<const N: usize, const M: usize>(
+    fn fill_jets<const N: usize, const M: usize>(
         &self,
         t: f64,
-    ) -> Result<FlatSample, ReferenceError> {
+        out: &mut ReferenceSample,
+    ) -> Result<(f64, Option<f64>), ReferenceError> {
         const { assert!(M + 1 == N && N <= 5) };
         if !t.is_finite() {
             return Err(ReferenceError::NonFinite { t });
@@ -349,21 +368,6 @@ impl<T: PositionTrajectory> FlatReference<T> {
         let ez = ez_minimal.as_ref().unwrap_or(&axis);
         let w = angular_velocity_from_columns::<N, M>(&ex, &ey, ez);
         let frame = Matrix3::from_columns(&[ex[0], ey[0], ez[0]]);
-        let mut omega_derivatives = [Vector3::zeros(); 4];
-        omega_derivatives[..M].copy_from_slice(&w);
-        let reference = ReferenceSample {
-            t,
-            position_derivatives: jet,
-            world_from_reference: Rotation3::from_matrix_unchecked(frame),
-            omega_derivatives,
-            specific_thrust: [norm[0], norm[1], norm[2]],
-            gravity_world: self.gravity_world,
-            order: if N == 5 {
-                ReferenceOrder::Full
-            } else {
-                ReferenceOrder::Snap
-            },
-        };
         // The position jet, t and gravity are finite (checked above and at construction); the
         // rest is checked branch-free as the jet was (this is `ReferenceSample::is_finite`
         // restricted to the computed entries).
@@ -372,11 +376,19 @@ impl<T: PositionTrajectory> FlatReference<T> {
         if !check.all_finite() {
             return Err(ReferenceError::NonFinite { t });
         }
-        Ok(FlatSample {
-            reference,
-            free_fall_margin: norm[0],
-            heading_margin,
-        })
+        out.t = t;
+        out.position_derivatives = jet;
+        out.world_from_reference = Rotation3::from_matrix_unchecked(frame);
+        out.omega_derivatives[..M].copy_from_slice(&w);
+        out.omega_derivatives[M..].fill(Vector3::zeros());
+        out.specific_thrust = [norm[0], norm[1], norm[2]];
+        out.gravity_world = self.gravity_world;
+        out.order = if N == 5 {
+            ReferenceOrder::Full
+        } else {
+            ReferenceOrder::Snap
+        };
+        Ok((norm[0], heading_margin))
     }
 }
 
@@ -394,5 +406,16 @@ impl<T: PositionTrajectory> Reference for FlatReference<T> {
     ) -> Result<ReferenceSample, ReferenceError> {
         self.sample_with_margins_to_order(t, order)
             .map(|s| s.reference)
+    }
+
+    /// Fills `out` in place: no copy of the sample.
+    #[inline]
+    fn sample_into(
+        &self,
+        t: f64,
+        order: ReferenceOrder,
+        out: &mut ReferenceSample,
+    ) -> Result<(), ReferenceError> {
+        self.fill(t, order, out).map(|_| ())
     }
 }

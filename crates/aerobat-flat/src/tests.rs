@@ -5,10 +5,11 @@
 //! allocator showing that sampling allocates nothing.
 
 use aerobat_core::{
-    Reference, ReferenceError, ReferenceOrder, RigidBodyParams, Wrench, standard_gravity,
+    Reference, ReferenceError, ReferenceOrder, ReferenceSample, RigidBodyParams, Wrench,
+    standard_gravity,
 };
 use aerobat_so3::hat;
-use nalgebra::{Matrix3, Matrix4, Vector3};
+use nalgebra::{Matrix3, Matrix4, Rotation3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
@@ -1412,5 +1413,51 @@ fn minimal_rotation_snap_samples_agree_with_full_ones() {
         );
         assert_eq!(snap.omega_derivatives[2..], [Vector3::zeros(); 2]);
         assert_eq!(snap.specific_thrust, full.specific_thrust);
+    }
+}
+
+/// `sample_into` writes every field: into a buffer full of NaN it gives the same sample as
+/// `sample_to_order`, bit for bit, for each heading strategy and order; a non-finite time is
+/// the typed error.
+#[test]
+fn sample_into_fills_every_field_in_place() {
+    let headings = [
+        Heading::Velocity,
+        Heading::Fixed {
+            direction_world: Vector3::x(),
+        },
+        Heading::MinimalRotation {
+            initial_direction_world: Vector3::x(),
+            span: None,
+        },
+    ];
+    let poisoned = || {
+        let mut r = ReferenceSample::hover(f64::NAN, Vector3::zeros(), 0.0, standard_gravity());
+        r.position_derivatives = [Vector3::repeat(f64::NAN); 7];
+        r.world_from_reference = Rotation3::from_matrix_unchecked(Matrix3::repeat(f64::NAN));
+        r.omega_derivatives = [Vector3::repeat(f64::NAN); 4];
+        r.specific_thrust = [f64::NAN; 3];
+        r.gravity_world = Vector3::repeat(f64::NAN);
+        r
+    };
+    for heading in headings {
+        let reference = FlatReference::new(PaperCycloid::default(), heading, standard_gravity())
+            .expect("valid");
+        let (t0, t1) = PaperCycloid::default().time_span();
+        for order in [ReferenceOrder::Snap, ReferenceOrder::Full] {
+            for i in 0..=20 {
+                let t = t0 + (t1 - t0) * f64::from(i) / 20.0;
+                let expected = reference.sample_to_order(t, order).expect("regular");
+                let mut out = poisoned();
+                reference.sample_into(t, order, &mut out).expect("regular");
+                assert!(out.is_finite(), "{heading:?} {order:?} t = {t}");
+                assert_eq!(out, expected, "{heading:?} {order:?} t = {t}");
+            }
+            let mut out = poisoned();
+            assert!(matches!(
+                reference.sample_into(f64::NAN, order, &mut out),
+                Err(ReferenceError::NonFinite { .. })
+            ));
+        }
     }
 }

@@ -109,11 +109,13 @@ where
         let mut x = start();
         let r0 = reference.sample(0.0).expect("regular reference");
         let mut z = controller.initial_state(0.0, &x, &r0);
+        // One sample buffer, filled in place each step (`Reference::sample_into`).
+        let mut r = r0;
         let mut group = c.benchmark_group("sim/step_sampled");
         group.bench_function(name, |b| {
             b.iter(|| {
-                let r = reference
-                    .sample_to_order(t, order)
+                reference
+                    .sample_into(t, order, &mut r)
                     .expect("regular reference");
                 let out = controller
                     .evaluate(t, &plant.rigid_body(&x), &z, &r)
@@ -147,11 +149,11 @@ where
                     let slot = match cache.iter().position(|(tc, _)| *tc == ts) {
                         Some(i) => i,
                         None => {
-                            let r = reference
-                                .sample_to_order(ts, order)
-                                .expect("regular reference");
                             let i = older;
-                            cache[i] = (ts, r);
+                            reference
+                                .sample_into(ts, order, &mut cache[i].1)
+                                .expect("regular reference");
+                            cache[i].0 = ts;
                             older = 1 - i;
                             i
                         }

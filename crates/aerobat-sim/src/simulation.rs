@@ -160,12 +160,12 @@ impl SampleCache {
         }
     }
 
-    /// The sample at `stage_t`, from the cache or from `sample`.
+    /// The sample at `stage_t`, from the cache or written by `sample` into the older entry.
     #[inline]
     fn get(
         &mut self,
         stage_t: f64,
-        sample: impl FnOnce() -> Result<ReferenceSample, SimError>,
+        sample: impl FnOnce(&mut ReferenceSample) -> Result<(), SimError>,
     ) -> Result<&ReferenceSample, SimError> {
         let key = stage_t.to_bits();
         let slot = if self.entries[0].0 == key {
@@ -174,11 +174,32 @@ impl SampleCache {
             1
         } else {
             let i = self.older;
-            self.entries[i] = (key, sample()?);
+            // Invalidated first: a failed sample leaves the entry partly written.
+            self.entries[i].0 = Self::EMPTY;
+            sample(&mut self.entries[i].1)?;
+            self.entries[i].0 = key;
             self.older = 1 - i;
             i
         };
         Ok(&self.entries[slot].1)
+    }
+}
+
+/// Checks the entries of a reference sample the simulator reads itself (r_R and R_R, for rows
+/// and metrics); the law checks the rest of what it reads.
+fn check_read_entries(t: f64, stage_t: f64, r: &ReferenceSample) -> Result<(), SimError> {
+    let mut check = FiniteCheck::new();
+    check
+        .vector(r.position())
+        .vector(r.world_from_reference.matrix());
+    if check.all_finite() {
+        Ok(())
+    } else {
+        Err(SimError::Reference {
+            t,
+            stage_t,
+            source: aerobat_core::ReferenceError::NonFinite { t: stage_t },
+        })
     }
 }
 
@@ -355,19 +376,17 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
             .reference
             .sample_to_order(stage_t, self.controller.reference_order())
             .map_err(|source| SimError::Reference { t, stage_t, source })?;
-        let mut check = FiniteCheck::new();
-        check
-            .vector(r.position())
-            .vector(r.world_from_reference.matrix());
-        if check.all_finite() {
-            Ok(r)
-        } else {
-            Err(SimError::Reference {
-                t,
-                stage_t,
-                source: aerobat_core::ReferenceError::NonFinite { t: stage_t },
-            })
-        }
+        check_read_entries(t, stage_t, &r)?;
+        Ok(r)
+    }
+
+    /// [`Simulation::sample`] written into `out` ([`Reference::sample_into`]: no copy of the
+    /// sample); `out` is not a sample on error.
+    fn sample_into(&self, t: f64, stage_t: f64, out: &mut ReferenceSample) -> Result<(), SimError> {
+        self.reference
+            .sample_into(stage_t, self.controller.reference_order(), out)
+            .map_err(|source| SimError::Reference { t, stage_t, source })?;
+        check_read_entries(t, stage_t, out)
     }
 
     fn control(
@@ -429,7 +448,7 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
         cache: &mut SampleCache,
     ) -> Result<Evaluation<LoopTangent<P, C>>, SimError> {
         let (x, z) = state;
-        let r = cache.get(stage_t, || self.sample(t, stage_t))?;
+        let r = cache.get(stage_t, |out| self.sample_into(t, stage_t, out))?;
         let rb = self.plant.rigid_body(x);
         let out = self.control(t, stage_t, &rb, z, r)?;
         let dx = self.plant_derivative(t, stage_t, x, &out.wrench)?;
@@ -482,7 +501,7 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
         for k in 0..=n {
             let t = self.config.time(k, n);
             let first = self.closed_loop(t, t, &state, &mut cache)?;
-            let r = cache.get(t, || self.sample(t, t))?;
+            let r = cache.get(t, |out| self.sample_into(t, t, out))?;
             rec.record(
                 &self.plant,
                 t,
@@ -534,9 +553,12 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
         let mut diagnostics = out0.diagnostics;
         // Steps until the next control instant (k is one exactly when this is 0).
         let mut until_control = 0;
+        let mut r = r0;
         for k in 0..=n {
             let t = self.config.time(k, n);
-            let r = if k == 0 { r0 } else { self.sample(t, t)? };
+            if k > 0 {
+                self.sample_into(t, t, &mut r)?;
+            }
             let control_instant = until_control == 0;
             until_control = if control_instant {
                 per_period - 1
