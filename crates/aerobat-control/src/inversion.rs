@@ -298,16 +298,17 @@ pub(crate) struct Transport<'a> {
 }
 
 impl<'a> Transport<'a> {
-    /// Starts from d̄ and d̄̇; returns the transport and T²d̄ − d̄̈ (what the second-order force
-    /// balance needs besides d̄̈).
+    /// Starts from d̄, d̄̇ and Td̄ = d̄̇ + ω̄_R × d̄ (= R_Rᵀḋ, which the caller has); returns the
+    /// transport and T²d̄ − d̄̈ (what the second-order force balance needs besides d̄̈).
     #[inline(always)]
     pub(crate) fn start(
         omega: &'a [Vector3<f64>; 4],
         u0: &Vector3<f64>,
         u1: &Vector3<f64>,
+        a0: &Vector3<f64>,
     ) -> (Self, Vector3<f64>) {
         let [w0, w1, ..] = omega;
-        let a0 = u1 + w0.cross(u0);
+        let a0 = *a0;
         let a1_partial = w0.cross(u1) + w1.cross(u0);
         let w0_a0 = w0.cross(&a0);
         let t2_partial = a1_partial + w0_a0;

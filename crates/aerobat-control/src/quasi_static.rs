@@ -174,11 +174,12 @@ impl QuasiStaticFeedback {
         let mut jet = [Vector3::zeros(); 5];
         // 1. d̄, d̄̇ from the state.
         jet[0] = reference_from_world * (x.position_world - rd[0]);
-        jet[1] = reference_from_world * (x.velocity_world - rd[1]) - omega[0].cross(&jet[0]);
+        let velocity_error = reference_from_world * (x.velocity_world - rd[1]);
+        jet[1] = velocity_error - omega[0].cross(&jet[0]);
         // 2. (21a) and the force balance: R_Rᵀ(r̈_R − g) + d̄̈ + K₂ = D_z ξ₁.
         let dz2 = along.command(&[jet[0].z, jet[1].z]);
         let a2 = reference_from_world * (rd[2] - r.gravity_world);
-        let (mut transport, k2) = Transport::start(omega, &jet[0], &jet[1]);
+        let (mut transport, k2) = Transport::start(omega, &jet[0], &jet[1], &velocity_error);
         let xi1 = (a2.z + dz2 + k2.z) * inv_dzz;
         if !xi1.is_finite() {
             return Err(ControlError::NonFinite {
@@ -196,8 +197,8 @@ impl QuasiStaticFeedback {
         let w = &x.omega_body;
         let u = frame.frame_from_body * Vector3::new(w.y, -w.x, 0.0);
         let dz3 = -(lz[1] * jet[2].z + lz[0] * jet[1].z);
-        let a3 = reference_from_world * rd[3];
         let k3 = transport.second(&jet[2]);
+        let a3 = reference_from_world * rd[3];
         let xi2 = (a3.z + dz3 + k3.z - u.z * xi1) * inv_dzz;
         jet[3] = Vector3::new(
             u.x * xi1 + d_z.x * xi2 - a3.x - k3.x,

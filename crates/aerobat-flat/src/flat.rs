@@ -79,6 +79,21 @@ pub struct FlatReference<T> {
     thresholds: Thresholds,
 }
 
+/// A sample buffer for [`FlatReference::fill`], which overwrites every field (cheap: no
+/// trigonometry, unlike [`ReferenceSample::hover`]).
+#[inline(always)]
+fn blank_sample() -> ReferenceSample {
+    ReferenceSample {
+        t: 0.0,
+        position_derivatives: [Vector3::zeros(); 7],
+        world_from_reference: Rotation3::identity(),
+        omega_derivatives: [Vector3::zeros(); 4],
+        specific_thrust: [0.0; 3],
+        gravity_world: Vector3::zeros(),
+        order: ReferenceOrder::Full,
+    }
+}
+
 /// The thrust axis jet ē_z..ē_z⁽ᴺ⁻¹⁾ and the jet of ‖a‖ for a = r̈ − g, or the free-fall error.
 #[inline(always)]
 pub(crate) fn thrust_axis<const N: usize>(
@@ -264,7 +279,7 @@ impl<T: PositionTrajectory> FlatReference<T> {
         t: f64,
         order: ReferenceOrder,
     ) -> Result<FlatSample, ReferenceError> {
-        let mut reference = ReferenceSample::hover(0.0, Vector3::zeros(), 0.0, self.gravity_world);
+        let mut reference = blank_sample();
         let (free_fall_margin, heading_margin) = self.fill(t, order, &mut reference)?;
         Ok(FlatSample {
             reference,
@@ -395,7 +410,7 @@ impl<T: PositionTrajectory> FlatReference<T> {
 impl<T: PositionTrajectory> Reference for FlatReference<T> {
     #[inline]
     fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
-        self.sample_with_margins(t).map(|s| s.reference)
+        self.sample_to_order(t, ReferenceOrder::Full)
     }
 
     #[inline]
@@ -404,8 +419,9 @@ impl<T: PositionTrajectory> Reference for FlatReference<T> {
         t: f64,
         order: ReferenceOrder,
     ) -> Result<ReferenceSample, ReferenceError> {
-        self.sample_with_margins_to_order(t, order)
-            .map(|s| s.reference)
+        let mut reference = blank_sample();
+        self.fill(t, order, &mut reference)?;
+        Ok(reference)
     }
 
     /// Fills `out` in place: no copy of the sample.

@@ -262,7 +262,8 @@ fn transport_matches_the_explicit_matrices_and_finite_differences() {
             core::array::from_fn(|n| (0..=n).map(|k| m[k] * jet[n - k] * binomial[n][k]).sum());
         // The incremental transport, fed the jet order by order as the quasi-static law does.
         let w = &r.omega_derivatives;
-        let (mut transport, t2_partial) = Transport::start(w, &jet[0], &jet[1]);
+        let a0 = jet[1] + w[0].cross(&jet[0]);
+        let (mut transport, t2_partial) = Transport::start(w, &jet[0], &jet[1], &a0);
         let t3_partial = transport.second(&jet[2]);
         let got = [
             t2_partial + jet[2],
