@@ -315,12 +315,16 @@ impl<T: PositionTrajectory> FlatReference<T> {
         if !t.is_finite() {
             return Err(ReferenceError::NonFinite { t });
         }
-        let jet = self.trajectory.position_jet(t);
-        if !FiniteCheck::new().vectors(&jet).all_finite() {
+        // Written straight into the sample (no copy of the 168-byte jet; for a trajectory
+        // whose jet is a compile-time constant, such as `Hover`, this costs the constant
+        // folding); `out` is not a sample on error.
+        out.position_derivatives = self.trajectory.position_jet(t);
+        let jet = &out.position_derivatives;
+        if !FiniteCheck::new().vectors(jet).all_finite() {
             return Err(ReferenceError::NonFinite { t });
         }
         let (axis, norm) = thrust_axis::<N>(
-            &jet,
+            jet,
             &self.gravity_world,
             self.thresholds.free_fall_margin,
             t,
@@ -335,10 +339,9 @@ impl<T: PositionTrajectory> FlatReference<T> {
         // axis except for the minimal-rotation heading, whose frame jet is used as computed).
         let (ex, ey, ez_minimal, heading_margin) = match &self.state {
             HeadingState::Velocity => {
-                let c: [Vector3<f64>; N] = core::array::from_fn(|k| jet[k + 1]);
                 let (ex, ey, m) = columns_from_normal::<N, M>(
                     &axis,
-                    &cross(&axis, &c),
+                    &cross::<N>(&axis, &jet[1..]),
                     self.thresholds.heading_margin,
                 )
                 .map_err(undefined)?;
@@ -364,7 +367,7 @@ impl<T: PositionTrajectory> FlatReference<T> {
                     core::array::from_fn(|k| axis[k])
                 } else {
                     thrust_axis::<5>(
-                        &jet,
+                        jet,
                         &self.gravity_world,
                         self.thresholds.free_fall_margin,
                         t,
@@ -392,7 +395,6 @@ impl<T: PositionTrajectory> FlatReference<T> {
             return Err(ReferenceError::NonFinite { t });
         }
         out.t = t;
-        out.position_derivatives = jet;
         out.world_from_reference = Rotation3::from_matrix_unchecked(frame);
         out.omega_derivatives[..M].copy_from_slice(&w);
         out.omega_derivatives[M..].fill(Vector3::zeros());

@@ -65,13 +65,13 @@ pub(crate) fn frame_from_direction(
     c: &[Vector3<f64>; 5],
     threshold: f64,
 ) -> Result<([Matrix3<f64>; 5], f64), f64> {
-    let y = cross(axis, c);
+    let y = cross::<5>(axis, c);
     let margin = y[0].norm();
     if !(margin >= threshold) {
         return Err(margin);
     }
     let (ey, _) = normalize(&y);
-    let ex = cross(&ey, axis);
+    let ex = cross::<5>(&ey, axis);
     Ok((jet::from_columns(&ex, &ey, axis), margin))
 }
 
@@ -96,8 +96,7 @@ pub(crate) fn columns_from_normal<const N: usize, const M: usize>(
         return Err(margin);
     }
     let (ey, _) = normalize(y);
-    let first = |v: &[Vector3<f64>; N]| -> [Vector3<f64>; M] { core::array::from_fn(|k| v[k]) };
-    let ex = cross(&first(&ey), &first(axis));
+    let ex = cross::<M>(&ey, axis);
     Ok((ex, ey, margin))
 }
 

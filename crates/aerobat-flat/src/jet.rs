@@ -28,12 +28,12 @@ const fn binomial_table() -> [[f64; MAX_LEN]; MAX_LEN] {
     t
 }
 
-/// Leibniz rule for the cross product of two vector jets.
+/// Leibniz rule for the cross product of two vector jets, to order N − 1: the jets may be
+/// longer (their first N entries are read), so callers pass prefixes and shifted jets without
+/// copying them.
 #[inline(always)]
-pub(crate) fn cross<const N: usize>(
-    a: &[Vector3<f64>; N],
-    b: &[Vector3<f64>; N],
-) -> [Vector3<f64>; N] {
+pub(crate) fn cross<const N: usize>(a: &[Vector3<f64>], b: &[Vector3<f64>]) -> [Vector3<f64>; N] {
+    let (a, b) = (&a[..N], &b[..N]);
     let mut out = [Vector3::zeros(); N];
     for (k, o) in out.iter_mut().enumerate() {
         for i in 0..=k {
