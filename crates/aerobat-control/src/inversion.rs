@@ -263,8 +263,8 @@ pub fn torque_for(
     omega_body: &Vector3<f64>,
     angular_acceleration_body: &Vector3<f64>,
 ) -> Vector3<f64> {
-    let theta = params.inertia();
-    theta * angular_acceleration_body + omega_body.cross(&(theta * omega_body))
+    params.inertia_times(angular_acceleration_body)
+        + omega_body.cross(&params.inertia_times(omega_body))
 }
 
 /// The transport of derivatives from the moving reference frame to the world, order by order:

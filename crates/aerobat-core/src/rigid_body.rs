@@ -248,6 +248,9 @@ pub struct RigidBodyParams {
     mass: f64,
     inertia: Matrix3<f64>,
     inertia_inverse: Matrix3<f64>,
+    /// Every off-diagonal entry of Θ is exactly zero (principal axes): products with Θ and
+    /// Θ⁻¹ are then three multiplications.
+    diagonal: bool,
 }
 
 impl RigidBodyParams {
@@ -291,10 +294,12 @@ impl RigidBodyParams {
                 .ok_or(ParamError::InertiaNotPositiveDefinite {
                     min_eigenvalue: moments[0],
                 })?;
+        let diagonal = (0..3).all(|i| (0..3).all(|j| i == j || inertia[(i, j)] == 0.0));
         Ok(Self {
             mass,
             inertia,
             inertia_inverse,
+            diagonal,
         })
     }
 
@@ -331,5 +336,41 @@ impl RigidBodyParams {
     #[inline]
     pub fn inertia_inverse(&self) -> &Matrix3<f64> {
         &self.inertia_inverse
+    }
+
+    /// Θ·v (body coordinates): `inertia() * v`, with three multiplications instead of a
+    /// matrix–vector product when Θ is diagonal (bit for bit the same for finite `v`: the
+    /// skipped terms are exact zeros). For the per-stage plant derivative and the laws' torque.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_core::RigidBodyParams;
+    /// use nalgebra::Vector3;
+    /// let p = RigidBodyParams::diagonal(0.8, [0.005, 0.005, 0.009])?;
+    /// let v = Vector3::new(1.0, -2.0, 3.0);
+    /// assert_eq!(p.inertia_times(&v), p.inertia() * v);
+    /// assert_eq!(p.inertia_inverse_times(&v), p.inertia_inverse() * v);
+    /// # Ok::<(), aerobat_core::ParamError>(())
+    /// ```
+    #[must_use]
+    #[inline(always)]
+    pub fn inertia_times(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        if self.diagonal {
+            self.inertia.diagonal().component_mul(v)
+        } else {
+            self.inertia * v
+        }
+    }
+
+    /// Θ⁻¹·v (body coordinates): `inertia_inverse() * v`, diagonal fast path as for
+    /// [`RigidBodyParams::inertia_times`].
+    #[must_use]
+    #[inline(always)]
+    pub fn inertia_inverse_times(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        if self.diagonal {
+            self.inertia_inverse.diagonal().component_mul(v)
+        } else {
+            self.inertia_inverse * v
+        }
     }
 }

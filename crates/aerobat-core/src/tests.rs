@@ -117,6 +117,22 @@ fn params_reject_each_kind_of_bad_input() {
         Matrix3::identity(),
         epsilon = 1e-12
     );
+    // The products with Θ and Θ⁻¹ equal the matrix products bit for bit, on the general path
+    // (rotated) and on the diagonal fast path.
+    let diagonal = RigidBodyParams::new(1.0, good).expect("valid");
+    for params in [p, diagonal] {
+        for v in [
+            Vector3::new(1.0, -2.0, 3.0),
+            Vector3::new(-1e-300, 7e12, 0.0),
+            Vector3::new(0.1, 0.2, -0.3),
+        ] {
+            assert_eq!(params.inertia_times(&v), params.inertia() * v);
+            assert_eq!(
+                params.inertia_inverse_times(&v),
+                params.inertia_inverse() * v
+            );
+        }
+    }
 }
 
 #[test]

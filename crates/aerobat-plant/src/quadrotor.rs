@@ -490,12 +490,13 @@ impl Quadrotor {
         }
         let rigid_body = &self.params.rigid_body;
         let omega = &x.omega_body;
-        let gyroscopic = omega.cross(&(rigid_body.inertia() * omega));
+        let gyroscopic = omega.cross(&rigid_body.inertia_times(omega));
         RigidBodyTangent {
             velocity_world: x.velocity_world,
             acceleration_world: self.gravity_world + force_world / rigid_body.mass(),
             omega_body: *omega,
-            angular_acceleration_body: rigid_body.inertia_inverse() * (torque_body - gyroscopic),
+            angular_acceleration_body: rigid_body
+                .inertia_inverse_times(&(torque_body - gyroscopic)),
         }
     }
 }
