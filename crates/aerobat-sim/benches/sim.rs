@@ -18,11 +18,9 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use aerobat_control::{
-    DynamicFeedback, DynamicGains, EulerCascade, EulerGains, InertialQuasiStatic, LeeController,
-    LeeGains, QuasiStaticFeedback, QuasiStaticGains,
+    EulerCascade, EulerGains, InertialQuasiStatic, LeeController, LeeGains, QuasiStaticGains,
 };
-use aerobat_core::{Controller, Plant, Reference, RigidBodyState, Wrench, standard_gravity};
-use aerobat_flat::{Circle, FlatReference, Heading};
+use aerobat_core::{Controller, Plant, Reference, RigidBodyState, Wrench};
 use aerobat_plant::Quadrotor;
 use aerobat_sim::{Campaign, CsvTraceWriter, SimConfig, Simulation, rk4_step};
 use criterion::{
@@ -31,40 +29,10 @@ use criterion::{
 use nalgebra::Vector3;
 use rand::RngExt;
 
-/// Integration step and control period of every benchmark, s.
-const DT: f64 = 1e-3;
+#[path = "support/scenario.rs"]
+mod scenario;
 
-/// The reference of the scenario (matches RotorPy's `ThreeDCircularTraj` radius 1 m, 0.2 Hz).
-fn circle() -> FlatReference<Circle> {
-    let speed = 2.0 * std::f64::consts::PI * 0.2;
-    FlatReference::new(
-        Circle::horizontal(Vector3::new(0.0, 0.0, 1.0), 1.0, speed).expect("valid circle"),
-        Heading::Fixed {
-            direction_world: Vector3::x(),
-        },
-        standard_gravity(),
-    )
-    .expect("a horizontal circle with a fixed heading is a valid flat reference")
-}
-
-/// At rest at the circle's first point (so the loop starts with a 1.26 m/s velocity error).
-fn start() -> RigidBodyState {
-    RigidBodyState::at_rest(Vector3::new(1.0, 0.0, 1.0))
-}
-
-fn dynamic() -> DynamicFeedback {
-    DynamicFeedback::new(
-        *Quadrotor::reference().params().rigid_body(),
-        DynamicGains::default(),
-    )
-}
-
-fn quasi_static() -> QuasiStaticFeedback {
-    QuasiStaticFeedback::new(
-        *Quadrotor::reference().params().rigid_body(),
-        QuasiStaticGains::default(),
-    )
-}
+use scenario::{DT, SampledLoop, circle, dynamic, quasi_static, start};
 
 fn sampled(duration: f64) -> SimConfig {
     SimConfig::new(DT, duration).with_control_period(DT)
@@ -105,28 +73,10 @@ where
 
     // Sampled-data step: the state advances along the flight from one iteration to the next.
     {
-        let mut t = 0.0;
-        let mut x = start();
-        let r0 = reference.sample(0.0).expect("regular reference");
-        let mut z = controller.initial_state(0.0, &x, &r0);
-        // One sample buffer, filled in place each step (`Reference::sample_into`).
-        let mut r = r0;
+        let mut sampled_loop = SampledLoop::new(controller, &reference);
         let mut group = c.benchmark_group("sim/step_sampled");
         group.bench_function(name, |b| {
-            b.iter(|| {
-                reference
-                    .sample_into(t, order, &mut r)
-                    .expect("regular reference");
-                let out = controller
-                    .evaluate(t, &plant.rigid_body(&x), &z, &r)
-                    .expect("regular evaluation");
-                x = rk4_step(&x, t, DT, |ts, s| {
-                    Ok::<_, Infallible>(plant.derivative(ts, s, &out.wrench))
-                })
-                .expect("infallible");
-                z = controller.advance_held(&z, &out, DT);
-                t += DT;
-            });
+            b.iter(|| sampled_loop.step(&plant, controller, &reference));
         });
         group.finish();
     }

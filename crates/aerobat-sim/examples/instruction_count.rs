@@ -17,57 +17,30 @@
 use std::hint::black_box;
 use std::process::ExitCode;
 
-use aerobat_control::{DynamicFeedback, DynamicGains, QuasiStaticFeedback, QuasiStaticGains};
-use aerobat_core::{Controller, Plant, Reference, RigidBodyState, standard_gravity};
-use aerobat_flat::{Circle, FlatReference, Heading};
+use aerobat_core::Controller;
 use aerobat_plant::Quadrotor;
-use aerobat_sim::{SimConfig, Simulation, rk4_step};
-use nalgebra::Vector3;
+use aerobat_sim::{SimConfig, Simulation};
 
-const DT: f64 = 1e-3;
+#[path = "../benches/support/scenario.rs"]
+mod scenario;
 
-fn circle() -> FlatReference<Circle> {
-    let speed = 2.0 * std::f64::consts::PI * 0.2;
-    FlatReference::new(
-        Circle::horizontal(Vector3::new(0.0, 0.0, 1.0), 1.0, speed).expect("valid circle"),
-        Heading::Fixed {
-            direction_world: Vector3::x(),
-        },
-        standard_gravity(),
-    )
-    .expect("a horizontal circle with a fixed heading is a valid flat reference")
-}
+use scenario::{DT, SampledLoop, circle, dynamic, quasi_static, start};
 
 fn fly<C: Controller + Clone>(law: C, whole_simulation: bool, steps: u32) {
     let plant = Quadrotor::reference();
-    let start = RigidBodyState::at_rest(Vector3::new(1.0, 0.0, 1.0));
     let reference = circle();
     if whole_simulation {
         let config = SimConfig::new(DT, f64::from(steps) * DT).with_control_period(DT);
-        let sim = Simulation::new(plant, law, reference, start, config).expect("valid simulation");
+        let sim =
+            Simulation::new(plant, law, reference, start(), config).expect("valid simulation");
         black_box(sim.run(&mut ()));
         return;
     }
-    // The `sim/step_sampled/<law>` bench body.
-    let order = law.reference_order();
-    let mut r = reference.sample(0.0).expect("regular reference");
-    let mut z = law.initial_state(0.0, &start, &r);
-    let (mut t, mut x) = (0.0, start);
+    let mut sampled_loop = SampledLoop::new(&law, &reference);
     for _ in 0..steps {
-        reference
-            .sample_into(t, order, &mut r)
-            .expect("regular reference");
-        let out = law
-            .evaluate(t, &plant.rigid_body(&x), &z, &r)
-            .expect("regular evaluation");
-        x = rk4_step(&x, t, DT, |ts, s| {
-            Ok::<_, ()>(plant.derivative(ts, s, &out.wrench))
-        })
-        .expect("infallible");
-        z = law.advance_held(&z, &out, DT);
-        t += DT;
+        sampled_loop.step(&plant, &law, &reference);
     }
-    black_box(x);
+    black_box(&sampled_loop);
 }
 
 fn main() -> ExitCode {
@@ -89,18 +62,9 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    let params = *Quadrotor::reference().params().rigid_body();
     match law.as_str() {
-        "dynamic" => fly(
-            DynamicFeedback::new(params, DynamicGains::default()),
-            whole_simulation,
-            steps,
-        ),
-        "quasi-static" => fly(
-            QuasiStaticFeedback::new(params, QuasiStaticGains::default()),
-            whole_simulation,
-            steps,
-        ),
+        "dynamic" => fly(dynamic(), whole_simulation, steps),
+        "quasi-static" => fly(quasi_static(), whole_simulation, steps),
         other => {
             eprintln!("{usage}\nunknown law {other:?}");
             return ExitCode::FAILURE;
