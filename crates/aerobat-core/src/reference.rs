@@ -263,47 +263,34 @@ pub trait Reference {
     }
 }
 
-impl<R: Reference + ?Sized> Reference for &R {
-    fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
-        (**self).sample(t)
-    }
-    fn sample_to_order(
-        &self,
-        t: f64,
-        order: ReferenceOrder,
-    ) -> Result<ReferenceSample, ReferenceError> {
-        (**self).sample_to_order(t, order)
-    }
-    fn sample_into(
-        &self,
-        t: f64,
-        order: ReferenceOrder,
-        out: &mut ReferenceSample,
-    ) -> Result<(), ReferenceError> {
-        (**self).sample_into(t, order, out)
-    }
+/// `Reference` for pointers to a reference: every method forwards, so a reference behind `&`
+/// or `Box` samples exactly as the one it points to (its overrides included).
+macro_rules! forward_reference {
+    ($($pointer:ty),+) => {$(
+        impl<R: Reference + ?Sized> Reference for $pointer {
+            fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
+                (**self).sample(t)
+            }
+            fn sample_to_order(
+                &self,
+                t: f64,
+                order: ReferenceOrder,
+            ) -> Result<ReferenceSample, ReferenceError> {
+                (**self).sample_to_order(t, order)
+            }
+            fn sample_into(
+                &self,
+                t: f64,
+                order: ReferenceOrder,
+                out: &mut ReferenceSample,
+            ) -> Result<(), ReferenceError> {
+                (**self).sample_into(t, order, out)
+            }
+        }
+    )+};
 }
 
-impl<R: Reference + ?Sized> Reference for Box<R> {
-    fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
-        (**self).sample(t)
-    }
-    fn sample_to_order(
-        &self,
-        t: f64,
-        order: ReferenceOrder,
-    ) -> Result<ReferenceSample, ReferenceError> {
-        (**self).sample_to_order(t, order)
-    }
-    fn sample_into(
-        &self,
-        t: f64,
-        order: ReferenceOrder,
-        out: &mut ReferenceSample,
-    ) -> Result<(), ReferenceError> {
-        (**self).sample_into(t, order, out)
-    }
-}
+forward_reference!(&R, Box<R>);
 
 /// A constant sample is a (stationary) reference of its own order (a `Snap` sample answers
 /// [`Reference::sample`] with `Snap`: it has nothing more).

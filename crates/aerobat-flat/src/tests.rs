@@ -1452,6 +1452,17 @@ fn sample_into_fills_every_field_in_place() {
                 reference.sample_into(t, order, &mut out).expect("regular");
                 assert!(out.is_finite(), "{heading:?} {order:?} t = {t}");
                 assert_eq!(out, expected, "{heading:?} {order:?} t = {t}");
+                // Behind `Box` and `&` (the forwarding impls), the override is what runs.
+                let boxed: Box<dyn Reference> = Box::new(reference.clone());
+                let mut through_box = poisoned();
+                <&Box<dyn Reference> as Reference>::sample_into(
+                    &&boxed,
+                    t,
+                    order,
+                    &mut through_box,
+                )
+                .expect("regular");
+                assert_eq!(through_box, expected, "{heading:?} {order:?} t = {t}");
             }
             let mut out = poisoned();
             assert!(matches!(
