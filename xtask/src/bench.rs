@@ -53,6 +53,26 @@ struct Check {
     pass: Option<bool>,
 }
 
+impl Check {
+    /// The check of a derived measurement `value` (`None` when an input was not measured:
+    /// then `missing` is shown and there is no verdict).
+    fn of<T: Copy>(
+        target: impl Into<String>,
+        value: Option<T>,
+        missing: &str,
+        format: impl Fn(T) -> String,
+        limit: &str,
+        pass: impl Fn(T) -> bool,
+    ) -> Self {
+        Self {
+            target: target.into(),
+            measured: value.map_or_else(|| missing.to_owned(), format),
+            limit: limit.to_owned(),
+            pass: value.map(pass),
+        }
+    }
+}
+
 /// Runs the subcommand.
 pub fn run(root: &Path, args: &[String]) -> ExitCode {
     match run_inner(root, args) {
@@ -404,31 +424,30 @@ const MOVING_FRAME: &[&str] = &["dynamic", "quasi_static"];
 
 fn checks(estimates: &[Estimate], peer: Option<&Peer>) -> Vec<Check> {
     let get = |id: &str| estimates.iter().find(|e| e.id == id).map(|e| e.median_ns);
+    let both = |a: Option<f64>, b: Option<f64>| a.zip(b);
     let mut out = Vec::new();
-    let upper = |target: String, value: Option<f64>, limit_ns: f64| Check {
-        target,
-        measured: value.map_or_else(|| "missing".to_owned(), format_ns),
-        limit: format!("≤ {}", format_ns(limit_ns)),
-        pass: value.map(|v| v <= limit_ns),
+    let upper = |target: String, value: Option<f64>, limit_ns: f64| {
+        Check::of(
+            target,
+            value,
+            "missing",
+            format_ns,
+            &format!("≤ {}", format_ns(limit_ns)),
+            |v| v <= limit_ns,
+        )
     };
     let lee = get("control/evaluate/lee");
     for c in MOVING_FRAME {
         let eval = get(&format!("control/evaluate/{c}"));
         out.push(upper(format!("{c}: controller evaluation"), eval, 250.0));
-        out.push(match (eval, lee) {
-            (Some(e), Some(l)) => Check {
-                target: format!("{c}: evaluation vs aerobat's Lee"),
-                measured: format!("{:.2}×", e / l),
-                limit: "≤ 2×".to_owned(),
-                pass: Some(e <= 2.0 * l),
-            },
-            _ => Check {
-                target: format!("{c}: evaluation vs aerobat's Lee"),
-                measured: "missing (`control/evaluate/lee` not measured)".to_owned(),
-                limit: "≤ 2×".to_owned(),
-                pass: None,
-            },
-        });
+        out.push(Check::of(
+            format!("{c}: evaluation vs aerobat's Lee"),
+            both(eval, lee),
+            "missing (`control/evaluate/lee` not measured)",
+            |(e, l)| format!("{:.2}×", e / l),
+            "≤ 2×",
+            |(e, l)| e <= 2.0 * l,
+        ));
     }
     for c in MOVING_FRAME {
         out.push(upper(
@@ -454,91 +473,74 @@ fn checks(estimates: &[Estimate], peer: Option<&Peer>) -> Vec<Check> {
     }
     let ours = get("sim/flight_10s_csv/dynamic");
     let theirs = peer.and_then(|p| p.numbers.get("rotorpy_1khz_total_s").copied());
-    out.push(match (ours, theirs) {
-        (Some(a), Some(r)) => Check {
-            target: "10 s flight at 1 kHz incl. CSV trace vs RotorPy (same rate)".to_owned(),
-            measured: format!("{:.0}× faster", r * 1e9 / a),
-            limit: "≥ 500×".to_owned(),
-            pass: Some(r * 1e9 / a >= 500.0),
-        },
-        _ => Check {
-            target: "10 s flight at 1 kHz incl. CSV trace vs RotorPy (same rate)".to_owned(),
-            measured: "missing (run `cargo xtask bench --peer`)".to_owned(),
-            limit: "≥ 500×".to_owned(),
-            pass: None,
-        },
-    });
+    out.push(Check::of(
+        "10 s flight at 1 kHz incl. CSV trace vs RotorPy (same rate)",
+        both(ours, theirs).map(|(a, r)| r * 1e9 / a),
+        "missing (run `cargo xtask bench --peer`)",
+        |ratio| format!("{ratio:.0}× faster"),
+        "≥ 500×",
+        |ratio| ratio >= 500.0,
+    ));
     let campaign = |threads: &str| {
         estimates
             .iter()
             .find(|e| e.id == format!("sim/campaign_1000/{threads}"))
     };
-    let rate = |e: &Estimate| e.elements.map(|n| n / (e.median_ns * 1e-9));
     let two = campaign("2");
-    out.push(Check {
-        target: "campaign, 2 threads, sampled-data 1 kHz".to_owned(),
-        measured: two.and_then(rate).map_or_else(
-            || "missing".to_owned(),
-            |r| format!("{:.2} M drone-steps/s", r / 1e6),
-        ),
-        limit: "≥ 2 M drone-steps/s".to_owned(),
-        pass: two.and_then(rate).map(|r| r >= 2e6),
-    });
-    let speedup = match (campaign("1"), two) {
-        (Some(a), Some(b)) => Some(a.median_ns / b.median_ns),
-        _ => None,
-    };
-    out.push(Check {
-        target: "campaign speed-up, 2 threads vs 1".to_owned(),
-        measured: speedup.map_or_else(|| "missing".to_owned(), |s| format!("{s:.2}×")),
-        limit: "≥ 1.8×".to_owned(),
-        pass: speedup.map(|s| s >= 1.8),
-    });
+    out.push(Check::of(
+        "campaign, 2 threads, sampled-data 1 kHz",
+        two.and_then(|e| e.elements.map(|n| n / (e.median_ns * 1e-9))),
+        "missing",
+        |r| format!("{:.2} M drone-steps/s", r / 1e6),
+        "≥ 2 M drone-steps/s",
+        |r| r >= 2e6,
+    ));
+    out.push(Check::of(
+        "campaign speed-up, 2 threads vs 1",
+        both(campaign("1").map(|e| e.median_ns), two.map(|e| e.median_ns)).map(|(a, b)| a / b),
+        "missing",
+        |s| format!("{s:.2}×"),
+        "≥ 1.8×",
+        |s| s >= 1.8,
+    ));
     let plan = |n: &str| get(&format!("flat/plan_min_snap/{n}"));
     out.push(upper(
         "minimum-snap planning, 1000 waypoints".to_owned(),
         plan("1000"),
         50e6,
     ));
-    let growth = match (plan("100"), plan("1000")) {
-        (Some(a), Some(b)) => Some((b / a).log10()),
-        _ => None,
-    };
-    out.push(Check {
-        target: "minimum-snap planning growth, 100 → 1000 waypoints".to_owned(),
-        measured: growth.map_or_else(|| "missing".to_owned(), |g| format!("O(n^{g:.2})")),
-        limit: "linear (exponent ≤ 1.2)".to_owned(),
-        pass: growth.map(|g| g <= 1.2),
-    });
-    let sample_growth = match (
-        get("flat/sample/min_snap_10"),
-        get("flat/sample/min_snap_1000"),
-    ) {
-        (Some(a), Some(b)) => Some(b / a),
-        _ => None,
-    };
-    out.push(Check {
-        target: "min-snap sampling, 1000 vs 10 segments".to_owned(),
-        measured: sample_growth.map_or_else(|| "missing".to_owned(), |g| format!("{g:.2}×")),
-        limit: "≤ 1.5× (binary search only)".to_owned(),
-        pass: sample_growth.map(|g| g <= 1.5),
-    });
-    let trace = match (
-        get("sim/flight_10s_sampled/dynamic"),
-        get("sim/flight_10s_csv/dynamic"),
-    ) {
-        (Some(sim), Some(csv)) => Some(((csv - sim).max(0.0), sim)),
-        _ => None,
-    };
-    out.push(Check {
-        target: "writing a 10 s / 1 kHz CSV trace vs simulating it".to_owned(),
-        measured: trace.map_or_else(
-            || "missing".to_owned(),
-            |(w, s)| format!("{} ({:.1}× the simulation)", format_ns(w), w / s),
-        ),
-        limit: "< 10× the simulation".to_owned(),
-        pass: trace.map(|(w, s)| w < 10.0 * s),
-    });
+    out.push(Check::of(
+        "minimum-snap planning growth, 100 → 1000 waypoints",
+        both(plan("100"), plan("1000")).map(|(a, b)| (b / a).log10()),
+        "missing",
+        |g| format!("O(n^{g:.2})"),
+        "linear (exponent ≤ 1.2)",
+        |g| g <= 1.2,
+    ));
+    out.push(Check::of(
+        "min-snap sampling, 1000 vs 10 segments",
+        both(
+            get("flat/sample/min_snap_10"),
+            get("flat/sample/min_snap_1000"),
+        )
+        .map(|(a, b)| b / a),
+        "missing",
+        |g| format!("{g:.2}×"),
+        "≤ 1.5× (binary search only)",
+        |g| g <= 1.5,
+    ));
+    out.push(Check::of(
+        "writing a 10 s / 1 kHz CSV trace vs simulating it",
+        both(
+            get("sim/flight_10s_sampled/dynamic"),
+            get("sim/flight_10s_csv/dynamic"),
+        )
+        .map(|(sim, csv)| ((csv - sim).max(0.0), sim)),
+        "missing",
+        |(w, s)| format!("{} ({:.1}× the simulation)", format_ns(w), w / s),
+        "< 10× the simulation",
+        |(w, s)| w < 10.0 * s,
+    ));
     out
 }
 
