@@ -139,6 +139,111 @@ fn quasi_static_law_stops_at_its_separatrix_with_a_typed_error() {
 }
 
 #[test]
+fn a_singular_set_crossed_between_two_evaluations_is_a_typed_error_not_a_blow_up() {
+    // Hover 50 m below the start: the quasi-static solve (and the inertial one, the same solve
+    // in the world frame) commands a downward pull, thrust < 0, and comes back up through zero
+    // thrust within one 1 ms step, so no evaluation lands within the free-fall threshold. With
+    // a 1 m lateral offset the body whips about as ξ₁ nears zero and its thrust axis passes
+    // orthogonal to ē_z (the horizontal, inertial) within one step. Both used to end, 2 ms
+    // later, in a "non-finite wrench"; now the crossing itself stops the run, with the margins
+    // on either side.
+    let hover = || {
+        FlatReference::new(
+            Hover::new(Vector3::new(0.0, 0.0, 1.0)),
+            Heading::Fixed {
+                direction_world: Vector3::x(),
+            },
+            standard_gravity(),
+        )
+        .expect("hover with fixed heading")
+    };
+    let above = |offset: Vector3<f64>| Scenario {
+        name: "hover from above",
+        reference: Box::new(hover()),
+        t0: 0.0,
+        duration: 2.0,
+        position_error: offset,
+        twist: 0.0,
+    };
+    let inertial = aerobat_control::InertialQuasiStatic::new(model(), QuasiStaticGains::default());
+    for (offset, quasi_static_set, inertial_set) in [
+        (
+            Vector3::new(0.0, 0.0, 50.0),
+            Singularity::FreeFall,
+            Singularity::FreeFall,
+        ),
+        (
+            Vector3::new(1.0, 0.0, 50.0),
+            Singularity::OrthogonalThrust,
+            Singularity::HorizontalThrust,
+        ),
+    ] {
+        let scenario = above(offset);
+        for (name, set, (rows, status)) in [
+            (
+                "quasi-static",
+                quasi_static_set,
+                fly(Quadrotor::reference(), quasi_static(), &scenario, 1e-3),
+            ),
+            (
+                "inertial",
+                inertial_set,
+                fly(Quadrotor::reference(), inertial, &scenario, 1e-3),
+            ),
+        ] {
+            let Err(err) = status else {
+                panic!("{name} from {offset:?}: flew through a singular set");
+            };
+            println!("{name} from {offset:?} above the hover point: {err}");
+            let SimError::SingularCrossing {
+                singularity,
+                stage_t,
+                t_before,
+                margin_before,
+                margin_after,
+                ..
+            } = err
+            else {
+                panic!("{name} from {offset:?}: expected a crossing, got {err}");
+            };
+            assert_eq!(singularity, set, "{name} from {offset:?}: {err}");
+            assert!(margin_before * margin_after < 0.0, "{err}");
+            assert!(stage_t > t_before && stage_t - t_before <= 1e-3 * (1.0 + 1e-9));
+            assert!(rows.iter().all(TraceRow::is_finite));
+            assert!((rows.last().expect("partial trace").t - t_before).abs() < 1e-12);
+        }
+    }
+    // The dynamic feedback integrates ξ₁, so its thrust cannot jump over zero: its own
+    // threshold stops the vertical case.
+    let (_, status) = fly(
+        Quadrotor::reference(),
+        dynamic(),
+        &above(Vector3::new(0.0, 0.0, 50.0)),
+        1e-3,
+    );
+    assert!(
+        matches!(
+            status,
+            Err(SimError::Control {
+                source: ControlError::Singular {
+                    singularity: Singularity::FreeFall,
+                    ..
+                },
+                ..
+            })
+        ),
+        "{status:?}"
+    );
+    let (_, status) = fly(
+        Quadrotor::reference(),
+        dynamic(),
+        &above(Vector3::new(1.0, 0.0, 50.0)),
+        1e-3,
+    );
+    status.expect("the dynamic feedback flies the offset start");
+}
+
+#[test]
 fn dynamic_law_refuses_a_thrust_axis_antipodal_to_the_reference() {
     // Hover with the body flipped by 180° − 0.01°: 1 + D_zz ≈ 1.5e-8.
     let reference = FlatReference::new(
@@ -288,14 +393,26 @@ fn both_laws_stay_bounded_under_model_mismatch_and_gusty_wind() {
         ] {
             if let Err(e) = &status {
                 // Measured: on the 2 g loop the quasi-static law's thrust solve carries the
-                // frame's transport terms (|ω̄_R|² ≈ 46 s⁻² times the error), so the mismatch
-                // drives its thrust through zero near the top; it stops with a typed error.
+                // frame's transport terms (|ω̄_R|² ≈ 46 s⁻² times the error), so near the top
+                // the mismatch tilts the body through 90° from ē_z within one step (D_zz
+                // crosses zero between two stages); the run stops at that crossing.
                 println!(
                     "{name}/{} with +20 % mass, +30 % inertia, 2 m/s gusts: stopped: {e}",
                     scenario.name
                 );
                 assert!(
                     name == "quasi-static" && scenario.name == "loop",
+                    "{name}/{}: {e}",
+                    scenario.name
+                );
+                assert!(
+                    matches!(
+                        e,
+                        SimError::SingularCrossing {
+                            singularity: Singularity::OrthogonalThrust,
+                            ..
+                        }
+                    ),
                     "{name}/{}: {e}",
                     scenario.name
                 );

@@ -244,6 +244,11 @@ impl Controller for QuasiStaticFeedback {
         ReferenceOrder::Full
     }
 
+    /// The singularity margin D_zᶻ changes sign where the thrust axis passes orthogonal to ē_z.
+    fn signed_singular_set(&self) -> Option<Singularity> {
+        Some(Singularity::OrthogonalThrust)
+    }
+
     fn initial_state(&self, _t: f64, _x: &RigidBodyState, _r: &ReferenceSample) {}
 
     fn evaluate(

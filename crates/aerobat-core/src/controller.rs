@@ -75,7 +75,8 @@ pub struct Diagnostics {
     pub twist_angle: f64,
     /// D_zᶻ = ⟨ē_z, e_z⟩.
     pub thrust_axis_alignment: f64,
-    /// Distance to free fall: the specific thrust (ξ₁, or f/m) the law uses, m/s².
+    /// Distance to free fall: the specific thrust (ξ₁, or f/m) the law uses, m/s²; signed
+    /// (negative for a thrust against body z), or a norm for laws that use one (‖F_d‖/m).
     pub free_fall_margin: f64,
     /// Distance to the law's own singular set (1 + D_zᶻ for the dynamic feedback, D_zᶻ for the
     /// quasi-static one, R_zᶻ for the inertial one, cos(pitch) for Euler angles).
@@ -109,6 +110,15 @@ pub trait Controller {
     fn reference_order(&self) -> ReferenceOrder {
         ReferenceOrder::Full
     }
+    /// The singular set to which [`Diagnostics::singularity_margin`] is a *signed* distance
+    /// (the margin changes sign across the set), or `None`, the default, for a margin that
+    /// cannot change sign. Between two evaluations that both clear the law's own thresholds the
+    /// closed loop can still cross a singular set; the simulator reports a sign change of this
+    /// margin, or of [`Diagnostics::free_fall_margin`] (always watched: its sign is the thrust's),
+    /// as that crossing instead of flying through a point where the law is undefined.
+    fn signed_singular_set(&self) -> Option<Singularity> {
+        None
+    }
     /// Evaluates the law. Must not allocate or panic; never returns NaN.
     fn evaluate(
         &self,
@@ -138,6 +148,9 @@ impl<C: Controller + ?Sized> Controller for &C {
     }
     fn reference_order(&self) -> ReferenceOrder {
         (**self).reference_order()
+    }
+    fn signed_singular_set(&self) -> Option<Singularity> {
+        (**self).signed_singular_set()
     }
     fn evaluate(
         &self,

@@ -1,7 +1,7 @@
 //! The crate's error type: why a simulation could not be set up or why a run stopped, always
 //! with the instant and the typed cause.
 
-use aerobat_core::{ControlError, ReferenceError};
+use aerobat_core::{ControlError, ReferenceError, Singularity};
 
 /// Why a simulation could not be configured or why a run stopped.
 ///
@@ -22,6 +22,27 @@ pub enum SimError {
         /// The controller's error.
         #[source]
         source: ControlError,
+    },
+    /// Between two evaluations that both cleared the controller's own thresholds, one of its
+    /// signed margins changed sign: the closed loop crossed a singular set of the law (free fall,
+    /// or the set of [`Controller::signed_singular_set`](aerobat_core::Controller::signed_singular_set)),
+    /// where the law is undefined, so the run stops there instead of flying through it.
+    #[error(
+        "the closed loop crossed a singular set of the controller, {singularity}, between t = {t_before} s (margin {margin_before:e}) and t = {stage_t} s (margin {margin_after:e}) (step from t = {t} s)"
+    )]
+    SingularCrossing {
+        /// Start of the failing step, s.
+        t: f64,
+        /// Time of the evaluation on the other side of the set, s.
+        stage_t: f64,
+        /// Time of the last recorded evaluation, on the first side, s.
+        t_before: f64,
+        /// Which singular set.
+        singularity: Singularity,
+        /// The margin at `t_before`.
+        margin_before: f64,
+        /// The margin at `stage_t` (opposite sign).
+        margin_after: f64,
     },
     /// The reference is undefined (free fall, singular heading, non-finite sample).
     #[error("reference undefined at t = {stage_t} s (step from t = {t} s): {source}")]
@@ -76,9 +97,10 @@ impl SimError {
     #[must_use]
     pub fn t(&self) -> Option<f64> {
         match self {
-            Self::Control { t, .. } | Self::Reference { t, .. } | Self::NonFinite { t, .. } => {
-                Some(*t)
-            }
+            Self::Control { t, .. }
+            | Self::SingularCrossing { t, .. }
+            | Self::Reference { t, .. }
+            | Self::NonFinite { t, .. } => Some(*t),
             _ => None,
         }
     }
@@ -88,6 +110,7 @@ impl SimError {
     pub fn stage_t(&self) -> Option<f64> {
         match self {
             Self::Control { stage_t, .. }
+            | Self::SingularCrossing { stage_t, .. }
             | Self::Reference { stage_t, .. }
             | Self::NonFinite { stage_t, .. } => Some(*stage_t),
             _ => None,

@@ -20,13 +20,19 @@
 //! The reference is sampled to the controller's [`Controller::reference_order`] (the dynamic
 //! feedback and the baselines need r_R⁽⁴⁾ and ω̄̇_R, not the full jet).
 //!
+//! Singular crossings: the law's signed margins (the free-fall margin, and the singularity
+//! margin when [`Controller::signed_singular_set`] names its set) are compared, at every
+//! evaluation, with those of the last recorded one; a sign change means the closed loop crossed
+//! a singular set between two evaluations that both cleared the law's thresholds, and the run
+//! stops with [`SimError::SingularCrossing`] instead of integrating through it.
+//!
 //! Start: r₀ = reference(t0), z₀ = the given controller state or
 //! `controller.initial_state(t0, x₀, r₀)`, the plant state `plant.initial_state(x₀, w₀)` with w₀
 //! the wrench of a first controller evaluation.
 
 use aerobat_core::{
     ControlOutput, Controller, Diagnostics, FiniteCheck, Plant, Reference, ReferenceSample,
-    RigidBodyState, State, Tangent, Wrench,
+    RigidBodyState, Singularity, State, Tangent, Wrench,
 };
 use core::convert::Infallible;
 use rand::SeedableRng;
@@ -137,6 +143,64 @@ struct Evaluation<T> {
     tangent: T,
     wrench: Wrench,
     diagnostics: Diagnostics,
+}
+
+/// The law's signed margins at the last recorded evaluation (module documentation, "Singular
+/// crossings").
+#[derive(Debug, Clone, Copy)]
+struct MarginWatch {
+    /// The set of the singularity margin, when that margin is signed.
+    signed_set: Option<Singularity>,
+    t: f64,
+    free_fall: f64,
+    singular: f64,
+}
+
+impl MarginWatch {
+    fn new(signed_set: Option<Singularity>, t: f64, diagnostics: &Diagnostics) -> Self {
+        Self {
+            signed_set,
+            t,
+            free_fall: diagnostics.free_fall_margin,
+            singular: diagnostics.singularity_margin,
+        }
+    }
+
+    /// The margins of the evaluation at `t` become the ones to compare with.
+    #[inline(always)]
+    fn advance(&mut self, t: f64, diagnostics: &Diagnostics) {
+        *self = Self::new(self.signed_set, t, diagnostics);
+    }
+
+    /// `Err` when a margin of the evaluation at `stage_t` (in the step from `t`) has the
+    /// opposite sign of the recorded one (zero has no sign: the law's threshold catches it).
+    #[inline(always)]
+    fn check(&self, t: f64, stage_t: f64, diagnostics: &Diagnostics) -> Result<(), SimError> {
+        let crossed = |a: f64, b: f64| (a < 0.0 && b > 0.0) || (a > 0.0 && b < 0.0);
+        let free_fall = crossed(self.free_fall, diagnostics.free_fall_margin);
+        let singular =
+            self.signed_set.is_some() && crossed(self.singular, diagnostics.singularity_margin);
+        if free_fall || singular {
+            return Err(self.crossing(t, stage_t, free_fall, diagnostics));
+        }
+        Ok(())
+    }
+
+    #[cold]
+    fn crossing(&self, t: f64, stage_t: f64, free_fall: bool, d: &Diagnostics) -> SimError {
+        let (singularity, margin_before, margin_after) = match self.signed_set {
+            Some(set) if !free_fall => (set, self.singular, d.singularity_margin),
+            _ => (Singularity::FreeFall, self.free_fall, d.free_fall_margin),
+        };
+        SimError::SingularCrossing {
+            t,
+            stage_t,
+            t_before: self.t,
+            singularity,
+            margin_before,
+            margin_after,
+        }
+    }
 }
 
 /// The last two reference samples, by exact stage time. The two midpoint stages of an RK4 step
@@ -447,11 +511,13 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
         stage_t: f64,
         state: &LoopState<P, C>,
         cache: &mut SampleCache,
+        watch: &MarginWatch,
     ) -> Result<Evaluation<LoopTangent<P, C>>, SimError> {
         let (x, z) = state;
         let r = cache.get(stage_t, |out| self.sample_into(t, stage_t, out))?;
         let rb = self.plant.rigid_body(x);
         let out = self.control(t, stage_t, &rb, z, r)?;
+        watch.check(t, stage_t, &out.diagnostics)?;
         let dx = self.plant_derivative(t, stage_t, x, &out.wrench)?;
         Ok(Evaluation {
             tangent: (dx, out.state_derivative),
@@ -497,11 +563,17 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
         let n = self.config.step_count();
         let integrator = self.config.integrator;
         let start = self.start()?;
+        let mut watch = MarginWatch::new(
+            self.controller.signed_singular_set(),
+            self.config.t0,
+            &start.output.diagnostics,
+        );
         let mut cache = SampleCache::new(start.reference);
         let mut state = (start.x, start.z);
         for k in 0..=n {
             let t = self.config.time(k, n);
-            let first = self.closed_loop(t, t, &state, &mut cache)?;
+            let first = self.closed_loop(t, t, &state, &mut cache, &watch)?;
+            watch.advance(t, &first.diagnostics);
             let r = cache.get(t, |out| self.sample_into(t, t, out))?;
             rec.record(
                 &self.plant,
@@ -517,7 +589,7 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
             let h = self.config.time(k + 1, n) - t;
             let next =
                 integrator.step_with_first_stage(&state, t, h, first.tangent, |stage_t, s| {
-                    self.closed_loop(t, stage_t, s, &mut cache)
+                    self.closed_loop(t, stage_t, s, &mut cache, &watch)
                         .map(|e| e.tangent)
                 })?;
             if !next.is_finite() {
@@ -552,6 +624,11 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
             Xoshiro256PlusPlus::seed_from_u64(self.config.noise.map_or(0, |noise| noise.seed));
         let mut held = out0.wrench;
         let mut diagnostics = out0.diagnostics;
+        let mut watch = MarginWatch::new(
+            self.controller.signed_singular_set(),
+            self.config.t0,
+            &diagnostics,
+        );
         // Steps until the next control instant (k is one exactly when this is 0).
         let mut until_control = 0;
         let mut r = r0;
@@ -573,6 +650,8 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
                     None => truth,
                 };
                 let out = self.control(t, t, &measured, &z, &r)?;
+                watch.check(t, t, &out.diagnostics)?;
+                watch.advance(t, &out.diagnostics);
                 delay_line[slot] = out.wrench;
                 slot = if slot + 1 == delay_line.len() {
                     0

@@ -150,6 +150,11 @@ impl Controller for InertialQuasiStatic {
         ReferenceOrder::Snap
     }
 
+    /// The singularity margin R_zᶻ changes sign where the thrust axis passes the horizontal.
+    fn signed_singular_set(&self) -> Option<Singularity> {
+        Some(Singularity::HorizontalThrust)
+    }
+
     fn initial_state(&self, _t: f64, _x: &RigidBodyState, _r: &ReferenceSample) {}
 
     fn evaluate(

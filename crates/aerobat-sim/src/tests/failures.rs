@@ -377,3 +377,133 @@ fn invalid_configurations_are_typed_errors() {
         })
     ));
 }
+
+/// `inner`, with the singularity margin replaced by `crossing − t` (s) and declared signed
+/// (`signed = true`) or not.
+#[derive(Debug, Clone, Copy)]
+struct MarginThrough<C> {
+    inner: C,
+    crossing: f64,
+    signed: bool,
+}
+
+impl<C: aerobat_core::Controller> aerobat_core::Controller for MarginThrough<C> {
+    type State = C::State;
+    fn signed_singular_set(&self) -> Option<Singularity> {
+        self.signed.then_some(Singularity::OrthogonalThrust)
+    }
+    fn initial_state(
+        &self,
+        t: f64,
+        x: &RigidBodyState,
+        r: &aerobat_core::ReferenceSample,
+    ) -> C::State {
+        self.inner.initial_state(t, x, r)
+    }
+    fn evaluate(
+        &self,
+        t: f64,
+        x: &RigidBodyState,
+        z: &C::State,
+        r: &aerobat_core::ReferenceSample,
+    ) -> Result<aerobat_core::ControlOutput<C::State>, ControlError> {
+        let mut out = self.inner.evaluate(t, x, z, r)?;
+        out.diagnostics.singularity_margin = self.crossing - t;
+        Ok(out)
+    }
+}
+
+/// ξ̇₂ = u < 0 from hover: ξ₁(t) = g + u t²/2 passes zero at t = `crossing` without any
+/// threshold in the law (the chain controller has none).
+fn thrust_through_zero(crossing: f64) -> ChainController {
+    let g = aerobat_core::standard_gravity().norm();
+    ChainController {
+        mass: 0.8,
+        gains: [0.0; 4],
+        jerk_rate: -2.0 * g / (crossing * crossing),
+        exact_hold: true,
+    }
+}
+
+#[test]
+fn a_thrust_sign_change_between_evaluations_is_a_free_fall_crossing() {
+    // ξ₁ > 0 at the stages up to t = 0.105 s, < 0 at 0.11 s: the continuous loop's last stage
+    // of the step from 0.1 s, the sampled loop's control instant 0.11 s, are across free fall.
+    for (config, t, stage_t) in [
+        (SimConfig::new(0.01, 1.0), 0.1, 0.11),
+        (
+            SimConfig::new(0.01, 1.0).with_control_period(0.01),
+            0.11,
+            0.11,
+        ),
+    ] {
+        let sim = Simulation::new(
+            TestPlant::quad(0.8),
+            thrust_through_zero(0.1055),
+            hover_at(1.0),
+            RigidBodyState::at_rest(Vector3::new(0.0, 0.0, 1.0)),
+            config,
+        )
+        .expect("valid config");
+        let (trace, report) = sim.run_collect();
+        let err = report.error().expect("the run must stop at the crossing");
+        let SimError::SingularCrossing {
+            t: t_err,
+            stage_t: stage_t_err,
+            t_before,
+            singularity: Singularity::FreeFall,
+            margin_before,
+            margin_after,
+        } = *err
+        else {
+            panic!("unexpected {err}");
+        };
+        assert_eq!((t_err, stage_t_err), (t, stage_t), "{err}");
+        assert!((t_before - 0.1).abs() < 1e-12, "{err}");
+        // ξ₁ = g(1 − (t/0.1055)²) on both sides of the crossing.
+        let g = aerobat_core::standard_gravity().norm();
+        let xi1 = |t: f64| g * (1.0 - (t / 0.1055_f64).powi(2));
+        assert!((margin_before - xi1(0.1)).abs() < 1e-9, "{err}");
+        assert!((margin_after - xi1(0.11)).abs() < 1e-9, "{err}");
+        check_partial(&trace, err, 0.01);
+        assert!(err.to_string().contains("free fall"), "{err}");
+    }
+}
+
+#[test]
+fn a_signed_singularity_margin_crossing_names_the_laws_set_and_an_unsigned_one_is_ignored() {
+    let run = |signed: bool| {
+        Simulation::new(
+            TestPlant::quad(0.8),
+            MarginThrough {
+                inner: GeometricPd::new(TestPlant::quad(0.8).params),
+                crossing: 0.2345,
+                signed,
+            },
+            hover_at(1.0),
+            perturbed_start(),
+            SimConfig::new(0.01, 0.5),
+        )
+        .expect("valid config")
+        .run_collect()
+    };
+    let (trace, report) = run(true);
+    let err = report.error().expect("the run must stop at the crossing");
+    assert!(
+        matches!(
+            err,
+            SimError::SingularCrossing {
+                singularity: Singularity::OrthogonalThrust,
+                margin_before,
+                margin_after,
+                ..
+            } if *margin_before > 0.0 && *margin_after < 0.0
+        ),
+        "{err}"
+    );
+    // The crossing lies in the step from 0.23 s, before its midpoint stages at 0.235 s.
+    assert_eq!((err.t(), err.stage_t()), (Some(0.23), Some(0.235)), "{err}");
+    check_partial(&trace, err, 0.01);
+    // Not declared signed: the margin is not watched and the run completes.
+    assert!(run(false).1.is_completed());
+}
