@@ -307,6 +307,9 @@ fn rk4_steps_do_not_allocate() {
             Ok::<_, Infallible>(plant.derivative(t, s, &w))
         })
     });
+    assert_no_allocation("held-command step of the plant", || {
+        aerobat_sim::Integrator::Rk4.step_held(&plant, &x, 0.0, 1e-3, &w)
+    });
     let dynamic = DynamicFeedback::new(params(), DynamicGains::default());
     let state = (x, dynamic.initial_state(0.0, &x, &r));
     assert_no_allocation("continuous-time closed-loop RK4 step", || {

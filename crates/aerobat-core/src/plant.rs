@@ -41,6 +41,23 @@ pub trait Plant {
         x: &Self::State,
         wrench_cmd: &Wrench,
     ) -> <Self::State as State>::Tangent;
+    /// Whether [`Plant::nominal_derivative`] is [`Plant::derivative`] in this plant's current
+    /// configuration (default `false`).
+    fn has_nominal_derivative(&self) -> bool {
+        false
+    }
+    /// A branch-free form of [`Plant::derivative`], equal to it (bit for bit) wherever
+    /// [`Plant::has_nominal_derivative`] holds: for the quadrotor, the paper's Σ without rotor
+    /// limits, drag or hooks. An integrator that inlines the derivative into its stages checks
+    /// once per step and then inlines this (the default forwards to `derivative`).
+    fn nominal_derivative(
+        &self,
+        t: f64,
+        x: &Self::State,
+        wrench_cmd: &Wrench,
+    ) -> <Self::State as State>::Tangent {
+        self.derivative(t, x, wrench_cmd)
+    }
     /// The rigid-body part of the state (what full-state feedback measures).
     fn rigid_body(&self, x: &Self::State) -> RigidBodyState;
     /// What the actuators apply at state `x` for the commanded wrench.
@@ -53,6 +70,7 @@ impl<P: Plant + ?Sized> Plant for &P {
     fn initial_state(&self, rigid_body: &RigidBodyState, wrench_cmd: &Wrench) -> Self::State {
         (**self).initial_state(rigid_body, wrench_cmd)
     }
+    #[inline(always)]
     fn derivative(
         &self,
         t: f64,
@@ -60,6 +78,19 @@ impl<P: Plant + ?Sized> Plant for &P {
         wrench_cmd: &Wrench,
     ) -> <Self::State as State>::Tangent {
         (**self).derivative(t, x, wrench_cmd)
+    }
+    #[inline(always)]
+    fn has_nominal_derivative(&self) -> bool {
+        (**self).has_nominal_derivative()
+    }
+    #[inline(always)]
+    fn nominal_derivative(
+        &self,
+        t: f64,
+        x: &Self::State,
+        wrench_cmd: &Wrench,
+    ) -> <Self::State as State>::Tangent {
+        (**self).nominal_derivative(t, x, wrench_cmd)
     }
     fn rigid_body(&self, x: &Self::State) -> RigidBodyState {
         (**self).rigid_body(x)

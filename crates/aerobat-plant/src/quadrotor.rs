@@ -501,6 +501,53 @@ impl Quadrotor {
     }
 }
 
+impl Quadrotor {
+    /// The paper's Σ: unlimited rotors (the command is the applied wrench), no body drag (so
+    /// the wind does not act) and no external hook.
+    #[inline(always)]
+    fn is_ideal(&self) -> bool {
+        let drag = &self.params.body_drag;
+        self.external.is_none()
+            && drag.x == 0.0
+            && drag.y == 0.0
+            && drag.z == 0.0
+            && self.params.mixer.limits().is_unlimited()
+    }
+
+    /// [`Quadrotor::rigid_body_derivative`] of the ideal plant, term for term (so bit for bit
+    /// the same): m v̇ = m g + R e_z f, Θ ω̇ = τ − ω × Θω.
+    #[inline(always)]
+    fn ideal_derivative(&self, x: &RigidBodyState, wrench: &Wrench) -> RigidBodyTangent {
+        let force_world = x.world_from_body.matrix().column(2) * wrench.thrust;
+        let rigid_body = &self.params.rigid_body;
+        let omega = &x.omega_body;
+        let gyroscopic = omega.cross(&rigid_body.inertia_times(omega));
+        RigidBodyTangent {
+            velocity_world: x.velocity_world,
+            acceleration_world: self.gravity_world + force_world / rigid_body.mass(),
+            omega_body: *omega,
+            angular_acceleration_body: rigid_body
+                .inertia_inverse_times(&(wrench.torque_body - gyroscopic)),
+        }
+    }
+
+    /// The derivative under the mixer's applied wrench, with drag, wind and the hook.
+    #[inline(never)]
+    fn general_derivative(
+        &self,
+        t: f64,
+        x: &RigidBodyState,
+        wrench_cmd: &Wrench,
+    ) -> RigidBodyTangent {
+        if self.params.mixer.limits().is_unlimited() {
+            self.rigid_body_derivative(t, x, wrench_cmd)
+        } else {
+            let applied = self.mix(wrench_cmd).actuation.wrench;
+            self.rigid_body_derivative(t, x, &applied)
+        }
+    }
+}
+
 impl Plant for Quadrotor {
     type State = RigidBodyState;
 
@@ -512,12 +559,28 @@ impl Plant for Quadrotor {
     /// unlimited (no allocation is computed), else the mixed wrench.
     #[inline(always)]
     fn derivative(&self, t: f64, x: &RigidBodyState, wrench_cmd: &Wrench) -> RigidBodyTangent {
-        if self.params.mixer.limits().is_unlimited() {
-            self.rigid_body_derivative(t, x, wrench_cmd)
+        if self.is_ideal() {
+            self.ideal_derivative(x, wrench_cmd)
         } else {
-            let applied = self.mix(wrench_cmd).actuation.wrench;
-            self.rigid_body_derivative(t, x, &applied)
+            self.general_derivative(t, x, wrench_cmd)
         }
+    }
+
+    /// The paper's Σ: unlimited rotors, no body drag, no external hook.
+    #[inline(always)]
+    fn has_nominal_derivative(&self) -> bool {
+        self.is_ideal()
+    }
+
+    /// Σ's equations alone (no branch): m v̇ = m g + R e_z f, Θ ω̇ = τ − ω × Θω.
+    #[inline(always)]
+    fn nominal_derivative(
+        &self,
+        _t: f64,
+        x: &RigidBodyState,
+        wrench_cmd: &Wrench,
+    ) -> RigidBodyTangent {
+        self.ideal_derivative(x, wrench_cmd)
     }
 
     fn rigid_body(&self, x: &RigidBodyState) -> RigidBodyState {

@@ -1,4 +1,5 @@
-//! Criterion benchmarks of the simulator: one RKMK4 step of the plant alone; one closed-loop step
+//! Criterion benchmarks of the simulator: one RKMK4 step of the plant alone (through a closure,
+//! and as the sampled-data loop steps it); one closed-loop step
 //! in the sampled-data mode (controller once, RK4 of the plant under the held wrench, one
 //! reference sample) and in the continuous-time mode (controller at every RK4 stage, reference
 //! at each distinct stage time: two samples a step, as `Simulation` does); a full 10 s flight at dt = 1 ms in both modes without trace output; the same flight
@@ -22,7 +23,7 @@ use aerobat_control::{
 };
 use aerobat_core::{Controller, Plant, Reference, RigidBodyState, Wrench};
 use aerobat_plant::Quadrotor;
-use aerobat_sim::{Campaign, CsvTraceWriter, SimConfig, Simulation, rk4_step};
+use aerobat_sim::{Campaign, CsvTraceWriter, Integrator, SimConfig, Simulation, rk4_step};
 use criterion::{
     BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
 };
@@ -39,7 +40,10 @@ fn sampled(duration: f64) -> SimConfig {
 }
 
 /// One RKMK4 step of the plant under a held wrench, from a fixed mid-flight state (the cost does
-/// not depend on the state; advancing it under a constant torque would spin it up without end).
+/// not depend on the state; advancing it under a constant torque would spin it up without end):
+/// `rk4_step` with the plant derivative in a closure, and `rk4_step_held`, the
+/// `Integrator::step_held` the sampled-data loop uses (the plant's nominal derivative inlined
+/// into the stages).
 fn bench_rk4(c: &mut Criterion) {
     let plant = Quadrotor::reference();
     let wrench = Wrench::new(0.8 * 9.81, Vector3::new(1e-3, -2e-3, 5e-4));
@@ -56,6 +60,9 @@ fn bench_rk4(c: &mut Criterion) {
                 Ok::<_, Infallible>(plant.derivative(t, s, black_box(&wrench)))
             })
         });
+    });
+    group.bench_function("rk4_step_held", |b| {
+        b.iter(|| Integrator::Rk4.step_held(&plant, black_box(&x), 0.0, DT, black_box(&wrench)));
     });
     group.finish();
 }

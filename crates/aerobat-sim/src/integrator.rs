@@ -25,7 +25,57 @@
 //!
 //! Neither method allocates: stages are `Clone`s of fixed-size values.
 
-use aerobat_core::{State, Tangent};
+use core::convert::Infallible;
+
+use aerobat_core::{Plant, State, Tangent, Wrench};
+
+/// What the RKMK4 stages evaluate: `dx/dt = f(t, x)`. A closure is one ([`Closure`]); so is a
+/// plant under a held command ([`Held`]), whose evaluation is inlined into every stage (the
+/// compiler inlines a closure called from four stages only when its body is tiny, and a plant
+/// derivative with its drag, hook and mixer branches is not).
+pub(crate) trait VectorField<S: State> {
+    type Error;
+    fn eval(&mut self, t: f64, x: &S) -> Result<S::Tangent, Self::Error>;
+}
+
+/// A closure as a [`VectorField`].
+pub(crate) struct Closure<F>(pub(crate) F);
+
+impl<S: State, E, F: FnMut(f64, &S) -> Result<S::Tangent, E>> VectorField<S> for Closure<F> {
+    type Error = E;
+    #[inline(always)]
+    fn eval(&mut self, t: f64, x: &S) -> Result<S::Tangent, E> {
+        (self.0)(t, x)
+    }
+}
+
+/// A plant's [`Plant::nominal_derivative`] under a held wrench command, as a [`VectorField`].
+pub(crate) struct NominalHeld<'a, P> {
+    pub(crate) plant: &'a P,
+    pub(crate) wrench: &'a Wrench,
+}
+
+impl<P: Plant> VectorField<P::State> for NominalHeld<'_, P> {
+    type Error = Infallible;
+    #[inline(always)]
+    fn eval(&mut self, t: f64, x: &P::State) -> Result<<P::State as State>::Tangent, Infallible> {
+        Ok(self.plant.nominal_derivative(t, x, self.wrench))
+    }
+}
+
+/// A plant under a held wrench command, as a [`VectorField`] (never fails).
+pub(crate) struct Held<'a, P> {
+    pub(crate) plant: &'a P,
+    pub(crate) wrench: &'a Wrench,
+}
+
+impl<P: Plant> VectorField<P::State> for Held<'_, P> {
+    type Error = Infallible;
+    #[inline(always)]
+    fn eval(&mut self, t: f64, x: &P::State) -> Result<<P::State as State>::Tangent, Infallible> {
+        Ok(self.plant.derivative(t, x, self.wrench))
+    }
+}
 
 /// The integration method of a simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -99,13 +149,76 @@ impl Integrator {
         f: impl FnMut(f64, &S) -> Result<S::Tangent, E>,
     ) -> Result<S, E> {
         match self {
-            Self::Rk4 => rkmk4_with_first_stage(x, t, h, k1, f, 1.0),
+            Self::Rk4 => rkmk4_with_first_stage(x, t, h, k1, &mut Closure(f), 1.0),
             Self::Euler => {
                 let mut x1 = x.retract(&k1, h);
                 x1.normalize();
                 Ok(x1)
             }
         }
+    }
+}
+
+impl Integrator {
+    /// One step of `plant` from `(t, x)` under the command `wrench_cmd` held over the step (a
+    /// sampled-data loop's zero-order hold): the same numbers as
+    /// `self.step(x, t, h, |t, x| Ok(plant.derivative(t, x, wrench_cmd)))`, with the plant
+    /// derivative inlined into every stage. The result is not checked: a non-finite
+    /// derivative gives a non-finite state.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_core::{Plant, RigidBodyState, Wrench};
+    /// use aerobat_plant::Quadrotor;
+    /// use aerobat_sim::Integrator;
+    /// use nalgebra::Vector3;
+    /// let plant = Quadrotor::reference();
+    /// let x0 = RigidBodyState::at_rest(Vector3::zeros());
+    /// let climb = Wrench::thrust_only(10.0);
+    /// let x1 = Integrator::Rk4.step_held(&plant, &x0, 0.0, 1e-3, &climb);
+    /// let closure = Integrator::Rk4.step(&x0, 0.0, 1e-3, |t, x| {
+    ///     Ok::<_, ()>(plant.derivative(t, x, &climb))
+    /// })?;
+    /// assert_eq!(x1, closure);
+    /// # Ok::<(), ()>(())
+    /// ```
+    #[inline]
+    pub fn step_held<P: Plant>(
+        self,
+        plant: &P,
+        x: &P::State,
+        t: f64,
+        h: f64,
+        wrench_cmd: &Wrench,
+    ) -> P::State {
+        let wrench = wrench_cmd;
+        // One check per step, then a branch-free derivative at every stage where the plant has one.
+        if plant.has_nominal_derivative() {
+            self.step_field(x, t, h, &mut NominalHeld { plant, wrench })
+        } else {
+            self.step_field(x, t, h, &mut Held { plant, wrench })
+        }
+    }
+
+    /// One step of an infallible vector field.
+    #[inline(always)]
+    fn step_field<S: State, V: VectorField<S, Error = Infallible>>(
+        self,
+        x: &S,
+        t: f64,
+        h: f64,
+        field: &mut V,
+    ) -> S {
+        let Ok(k1) = field.eval(t, x);
+        let Ok(x1) = match self {
+            Self::Rk4 => rkmk4_with_first_stage(x, t, h, k1, field, 1.0),
+            Self::Euler => {
+                let mut x1 = x.retract(&k1, h);
+                x1.normalize();
+                Ok(x1)
+            }
+        };
+        x1
     }
 }
 
@@ -166,26 +279,26 @@ pub fn euler_step<S: State, E>(
 /// RKMK4 from a given first stage; `commutator_sign` is +1 for our right-trivialized
 /// convention (−1 gives the textbook signs, 0 drops the commutators; both only for the tests
 /// that show why the sign matters).
-pub(crate) fn rkmk4_with_first_stage<S: State, E>(
+pub(crate) fn rkmk4_with_first_stage<S: State, V: VectorField<S>>(
     x: &S,
     t: f64,
     h: f64,
     k1: S::Tangent,
-    mut f: impl FnMut(f64, &S) -> Result<S::Tangent, E>,
+    f: &mut V,
     commutator_sign: f64,
-) -> Result<S, E> {
+) -> Result<S, V::Error> {
     let half = 0.5 * h;
     let x2 = x.retract(&k1, half);
-    let k2 = f(t + half, &x2)?;
+    let k2 = f.eval(t + half, &x2)?;
 
     let mut u3 = k2.clone();
     u3.scale(half);
     u3.add_scaled(commutator_sign * h * h / 8.0, &k1.bracket(&k2));
     let x3 = x.retract(&u3, 1.0);
-    let k3 = f(t + half, &x3)?;
+    let k3 = f.eval(t + half, &x3)?;
 
     let x4 = x.retract(&k3, h);
-    let k4 = f(t + h, &x4)?;
+    let k4 = f.eval(t + h, &x4)?;
 
     let sixth = h / 6.0;
     let mut u = k1.clone();

@@ -34,7 +34,6 @@ use aerobat_core::{
     ControlOutput, Controller, Diagnostics, FiniteCheck, Plant, Reference, ReferenceSample,
     RigidBodyState, Singularity, State, Tangent, Wrench,
 };
-use core::convert::Infallible;
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
@@ -680,9 +679,7 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
             // The stage derivatives are not checked one by one on the way: a non-finite one
             // makes the step's result non-finite (every stage feeds the final combination), and
             // only then is the (deterministic) step re-run with each stage checked, to name it.
-            let Ok(next) = integrator.step(&x, t, h, |stage_t, s| {
-                Ok::<_, Infallible>(self.plant.derivative(stage_t, s, &held))
-            });
+            let next = integrator.step_held(&self.plant, &x, t, h, &held);
             if !next.is_finite() {
                 integrator.step(&x, t, h, |stage_t, s| {
                     self.plant_derivative(t, stage_t, s, &held)

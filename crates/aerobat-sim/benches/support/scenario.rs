@@ -4,15 +4,13 @@
 //! about (0, 0, 1) m with a fixed heading, from rest at the circle's first point (the RotorPy
 //! scenario of docs/peer/rotorpy_flight.py), and the bare sampled-data step.
 
-use std::convert::Infallible;
-
 use aerobat_control::{DynamicFeedback, DynamicGains, QuasiStaticFeedback, QuasiStaticGains};
 use aerobat_core::{
     Controller, Plant, Reference, ReferenceOrder, ReferenceSample, RigidBodyState, standard_gravity,
 };
 use aerobat_flat::{Circle, FlatReference, Heading};
 use aerobat_plant::Quadrotor;
-use aerobat_sim::rk4_step;
+use aerobat_sim::Integrator;
 use nalgebra::Vector3;
 
 /// Integration step and control period, s.
@@ -86,10 +84,7 @@ impl<C: Controller> SampledLoop<C> {
         let out = law
             .evaluate(self.t, &plant.rigid_body(&self.x), &self.z, &self.r)
             .expect("regular evaluation");
-        self.x = rk4_step(&self.x, self.t, DT, |ts, s| {
-            Ok::<_, Infallible>(plant.derivative(ts, s, &out.wrench))
-        })
-        .expect("infallible");
+        self.x = Integrator::Rk4.step_held(plant, &self.x, self.t, DT, &out.wrench);
         self.z = law.advance_held(&self.z, &out, DT);
         self.t += DT;
     }

@@ -8,7 +8,7 @@ use nalgebra::{Vector2, Vector3};
 
 use super::slopes;
 use super::systems::{TestPlant, distance};
-use crate::integrator::rkmk4_with_first_stage;
+use crate::integrator::{Closure, rkmk4_with_first_stage};
 use crate::{Integrator, rk4_step};
 
 /// Integrates the torque-free body over `duration` in steps `h` with the given commutator sign.
@@ -25,7 +25,7 @@ fn tumble(
     for k in 0..n {
         let t = k as f64 * h;
         let k1 = f(t, &x).expect("infallible");
-        x = rkmk4_with_first_stage(&x, t, h, k1, f, sign).expect("infallible");
+        x = rkmk4_with_first_stage(&x, t, h, k1, &mut Closure(f), sign).expect("infallible");
     }
     x
 }
