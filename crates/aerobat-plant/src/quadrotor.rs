@@ -488,6 +488,20 @@ impl Quadrotor {
             force_world += e.force_world;
             torque_body += e.torque_body;
         }
+        self.tangent_under(x, &force_world, &torque_body)
+    }
+}
+
+impl Quadrotor {
+    /// ẋ of the rigid body under the total force (world) and torque (body) on it:
+    /// m v̇ = m g + F, Θ ω̇ = τ − ω × Θω.
+    #[inline(always)]
+    fn tangent_under(
+        &self,
+        x: &RigidBodyState,
+        force_world: &Vector3<f64>,
+        torque_body: &Vector3<f64>,
+    ) -> RigidBodyTangent {
         let rigid_body = &self.params.rigid_body;
         let omega = &x.omega_body;
         let gyroscopic = omega.cross(&rigid_body.inertia_times(omega));
@@ -499,9 +513,7 @@ impl Quadrotor {
                 .inertia_inverse_times(&(torque_body - gyroscopic)),
         }
     }
-}
 
-impl Quadrotor {
     /// The paper's Σ: unlimited rotors (the command is the applied wrench), no body drag (so
     /// the wind does not act) and no external hook.
     #[inline(always)]
@@ -514,21 +526,12 @@ impl Quadrotor {
             && self.params.mixer.limits().is_unlimited()
     }
 
-    /// [`Quadrotor::rigid_body_derivative`] of the ideal plant, term for term (so bit for bit
-    /// the same): m v̇ = m g + R e_z f, Θ ω̇ = τ − ω × Θω.
+    /// [`Quadrotor::rigid_body_derivative`] of the ideal plant, without its branches (so bit for
+    /// bit the same): the force is R e_z f, the torque τ.
     #[inline(always)]
     fn ideal_derivative(&self, x: &RigidBodyState, wrench: &Wrench) -> RigidBodyTangent {
         let force_world = x.world_from_body.matrix().column(2) * wrench.thrust;
-        let rigid_body = &self.params.rigid_body;
-        let omega = &x.omega_body;
-        let gyroscopic = omega.cross(&rigid_body.inertia_times(omega));
-        RigidBodyTangent {
-            velocity_world: x.velocity_world,
-            acceleration_world: self.gravity_world + force_world / rigid_body.mass(),
-            omega_body: *omega,
-            angular_acceleration_body: rigid_body
-                .inertia_inverse_times(&(wrench.torque_body - gyroscopic)),
-        }
+        self.tangent_under(x, &force_world, &wrench.torque_body)
     }
 
     /// The derivative under the mixer's applied wrench, with drag, wind and the hook.

@@ -23,7 +23,9 @@
 //! not (see the crate's tests). On vector-space parts the bracket is zero and the scheme is the
 //! classical RK4. [`State::normalize`] is called once per step, never per stage.
 //!
-//! Neither method allocates: stages are `Clone`s of fixed-size values.
+//! [`Integrator::step_held`] steps a plant under a held command (the sampled-data loop's zero-order
+//! hold) with the plant's derivative inlined into every stage. Neither method allocates: stages
+//! are `Clone`s of fixed-size values.
 
 use core::convert::Infallible;
 
@@ -49,31 +51,22 @@ impl<S: State, E, F: FnMut(f64, &S) -> Result<S::Tangent, E>> VectorField<S> for
     }
 }
 
-/// A plant's [`Plant::nominal_derivative`] under a held wrench command, as a [`VectorField`].
-pub(crate) struct NominalHeld<'a, P> {
+/// A plant under a held wrench command, as a [`VectorField`] (never fails): its
+/// [`Plant::nominal_derivative`] when `NOMINAL`, else its [`Plant::derivative`].
+pub(crate) struct Held<'a, P, const NOMINAL: bool> {
     pub(crate) plant: &'a P,
     pub(crate) wrench: &'a Wrench,
 }
 
-impl<P: Plant> VectorField<P::State> for NominalHeld<'_, P> {
+impl<P: Plant, const NOMINAL: bool> VectorField<P::State> for Held<'_, P, NOMINAL> {
     type Error = Infallible;
     #[inline(always)]
     fn eval(&mut self, t: f64, x: &P::State) -> Result<<P::State as State>::Tangent, Infallible> {
-        Ok(self.plant.nominal_derivative(t, x, self.wrench))
-    }
-}
-
-/// A plant under a held wrench command, as a [`VectorField`] (never fails).
-pub(crate) struct Held<'a, P> {
-    pub(crate) plant: &'a P,
-    pub(crate) wrench: &'a Wrench,
-}
-
-impl<P: Plant> VectorField<P::State> for Held<'_, P> {
-    type Error = Infallible;
-    #[inline(always)]
-    fn eval(&mut self, t: f64, x: &P::State) -> Result<<P::State as State>::Tangent, Infallible> {
-        Ok(self.plant.derivative(t, x, self.wrench))
+        Ok(if NOMINAL {
+            self.plant.nominal_derivative(t, x, self.wrench)
+        } else {
+            self.plant.derivative(t, x, self.wrench)
+        })
     }
 }
 
@@ -194,9 +187,9 @@ impl Integrator {
         let wrench = wrench_cmd;
         // One check per step, then a branch-free derivative at every stage where the plant has one.
         if plant.has_nominal_derivative() {
-            self.step_field(x, t, h, &mut NominalHeld { plant, wrench })
+            self.step_field(x, t, h, &mut Held::<P, true> { plant, wrench })
         } else {
-            self.step_field(x, t, h, &mut Held { plant, wrench })
+            self.step_field(x, t, h, &mut Held::<P, false> { plant, wrench })
         }
     }
 
