@@ -51,11 +51,11 @@ pub enum Law {
     Dynamic(DynamicFeedback),
     /// The quasi-static feedback (§4.2).
     QuasiStatic(QuasiStaticFeedback),
-    /// Lee et al.'s SE(3) controller (baseline, the control crate's default gains).
+    /// Lee et al.'s SE(3) controller (baseline, the scenario's translation and attitude poles).
     Lee(LeeController),
     /// The inertial-frame quasi-static feedback (baseline, the scenario's quasi-static poles).
     Inertial(InertialQuasiStatic),
-    /// The Euler-angle cascade (baseline, the control crate's default gains).
+    /// The Euler-angle cascade (baseline, the scenario's translation and attitude poles).
     Euler(EulerCascade),
 }
 
@@ -206,6 +206,10 @@ fn design_error(default: &str, err: &ControlDesignError) -> ScenarioError {
         ControlDesignError::WrongPoleCount { subsystem, .. } => {
             if subsystem.contains("twist") {
                 "controller.delta_poles"
+            } else if subsystem.contains("translation") {
+                "controller.translation_poles"
+            } else if subsystem.contains("attitude") {
+                "controller.attitude_poles"
             } else if subsystem.contains("lateral") {
                 "controller.lateral_poles"
             } else if subsystem.contains("along") {
@@ -467,7 +471,9 @@ impl Prepared {
                 )
             }
             ControllerKind::Lee => {
-                let gains = LeeGains::default();
+                let gains =
+                    LeeGains::from_poles(&poles(&c.translation_poles), &poles(&c.attitude_poles))
+                        .map_err(|e| design_error("controller", &e))?;
                 let used = PolesUsed {
                     position: None,
                     along: None,
@@ -479,7 +485,9 @@ impl Prepared {
                 (Law::Lee(LeeController::new(model, gains)), used)
             }
             ControllerKind::Euler => {
-                let gains = EulerGains::default();
+                let gains =
+                    EulerGains::from_poles(&poles(&c.translation_poles), &poles(&c.attitude_poles))
+                        .map_err(|e| design_error("controller", &e))?;
                 let used = PolesUsed {
                     position: None,
                     along: None,

@@ -146,6 +146,72 @@ fn euler_fails_on_the_loop_naming_instant_and_cause() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// The baselines read `translation_poles` and `attitude_poles`: the defaults are the control
+/// crate's gains (the same flight as before the keys existed), other poles change the flight,
+/// and `summary.json` records what was used.
+#[test]
+fn baseline_poles_come_from_the_scenario_file() {
+    let dir = tmp_dir("baseline-poles");
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    let hover = aerobat::scenario::builtin("hover")
+        .expect("hover is built in")
+        .toml;
+    let fly = |name: &str, controller: &str, extra: &str| {
+        let file = dir.join(format!("{name}.toml"));
+        let src = hover.replace("[controller]\n", &format!("[controller]\n{extra}"));
+        std::fs::write(&file, src).expect("scenario written");
+        let out_dir = dir.join(name);
+        let out = aerobat(&[
+            "fly",
+            file.to_str().unwrap(),
+            "-c",
+            controller,
+            "--no-plots",
+            "--out",
+            out_dir.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{}", out.stderr);
+        read_summary(&out_dir)
+    };
+    for controller in ["lee", "euler"] {
+        let default = fly(&format!("{controller}-default"), controller, "");
+        let explicit = fly(
+            &format!("{controller}-explicit"),
+            controller,
+            "translation_poles = [-1.5, -1.5]\nattitude_poles = [-15, -15]\n",
+        );
+        let fast = fly(
+            &format!("{controller}-fast"),
+            controller,
+            "translation_poles = [{ re = -3, im = 1 }]\nattitude_poles = [-30, -40]\n",
+        );
+        assert_eq!(default["poles"], explicit["poles"], "{controller}");
+        for metric in [
+            "max_position_error",
+            "rms_position_error",
+            "final_position_error",
+        ] {
+            assert_eq!(default[metric], explicit[metric], "{controller}: {metric}");
+        }
+        assert_eq!(
+            default["poles"]["attitude"],
+            serde_json::json!([-15.0, -15.0])
+        );
+        assert_eq!(fast["poles"]["attitude"], serde_json::json!([-30.0, -40.0]));
+        assert_eq!(
+            fast["poles"]["translation"][0],
+            serde_json::json!({ "re": -3.0, "im": 1.0 })
+        );
+        let settling = |s: &serde_json::Value| s["settling_time"].as_f64();
+        let (slow, quick) = (settling(&default), settling(&fast));
+        assert!(
+            quick.zip(slow).is_some_and(|(q, s)| q < s),
+            "{controller}: settling {quick:?} (fast poles) vs {slow:?} (default)"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// The quasi-static law from d(0) = (0.3, 0, 0.2) m on the loop drives D_zz through 0 (its
 /// singular set) at t ≈ 2.66 s: the run stops, the trace up to then is written, the summary says
 /// failed with the instant and the cause, and the exit status is 3.

@@ -325,6 +325,10 @@ pub struct ControllerSpec {
     pub along_poles: Vec<PoleSpec>,
     /// Quasi-static: poles of (21b) along ē_x, ē_y.
     pub lateral_poles: Vec<PoleSpec>,
+    /// Baselines (Lee, Euler): poles of the translational loop.
+    pub translation_poles: Vec<PoleSpec>,
+    /// Baselines (Lee, Euler): poles of the attitude loop.
+    pub attitude_poles: Vec<PoleSpec>,
 }
 
 /// The controller's model of the vehicle.

@@ -178,6 +178,10 @@ pub struct ControllerFile {
     pub along_poles: Option<Vec<PoleFile>>,
     /// quasi-static: 4 poles.
     pub lateral_poles: Option<Vec<PoleFile>>,
+    /// lee, euler: 2 poles of the translational loop.
+    pub translation_poles: Option<Vec<PoleFile>>,
+    /// lee, euler: 2 poles of the attitude loop.
+    pub attitude_poles: Option<Vec<PoleFile>>,
 }
 
 /// `[simulation]`.

@@ -44,6 +44,15 @@ fn defaults_are_the_reference_vehicle_and_default_poles() {
     let s = Scenario::from_toml_str(HOVER).expect("minimal file");
     assert_eq!(s.vehicle, aerobat_plant::VehicleSpec::reference());
     assert_eq!(s.controller.delta_poles, vec![PoleSpec::Real(-1.5); 2]);
+    // The baselines' defaults are the control crate's: −1.5 (translation), −15 (attitude).
+    assert_eq!(
+        s.controller.translation_poles,
+        vec![PoleSpec::Real(-1.5); 2]
+    );
+    assert_eq!(
+        s.controller.attitude_poles,
+        vec![PoleSpec::Real(aerobat_control::DEFAULT_ATTITUDE_POLE); 2]
+    );
     assert_eq!(s.simulation.control_period, None);
     assert_eq!(s.name, "scenario");
     assert_eq!(
@@ -117,6 +126,16 @@ fn bad_files_name_the_key() {
         (
             "[controller]\ndelta_poles = [-1, 1]\n",
             "controller.delta_poles[1]",
+            "negative real part",
+        ),
+        (
+            "[controller]\nattitude_poles = [-15]\n",
+            "controller.attitude_poles",
+            "needs 2 poles",
+        ),
+        (
+            "[controller]\ntranslation_poles = [-1, 0.5]\n",
+            "controller.translation_poles[1]",
             "negative real part",
         ),
         (

@@ -658,9 +658,15 @@ fn initial_error(e: raw::InitialErrorFile) -> Result<InitialError> {
     })
 }
 
-fn poles(path: &str, file: Option<Vec<PoleFile>>, order: usize) -> Result<Vec<PoleSpec>> {
+/// A pole list of `order` poles, `order` × `default` (rad/s) when absent.
+fn poles(
+    path: &str,
+    file: Option<Vec<PoleFile>>,
+    order: usize,
+    default: f64,
+) -> Result<Vec<PoleSpec>> {
     let Some(file) = file else {
-        return Ok(vec![PoleSpec::Real(aerobat_control_default_pole()); order]);
+        return Ok(vec![PoleSpec::Real(default); order]);
     };
     let mut out = Vec::with_capacity(file.len());
     for (i, pole) in file.iter().enumerate() {
@@ -706,12 +712,20 @@ fn controller(c: raw::ControllerFile) -> Result<ControllerSpec> {
             .parse::<ControllerKind>()
             .map_err(|reason| ScenarioError::invalid(join(p, "kind"), reason))?,
     };
+    let slow = aerobat_control_default_pole();
     Ok(ControllerSpec {
         kind,
-        position_poles: poles(&join(p, "position_poles"), c.position_poles, 4)?,
-        delta_poles: poles(&join(p, "delta_poles"), c.delta_poles, 2)?,
-        along_poles: poles(&join(p, "along_poles"), c.along_poles, 2)?,
-        lateral_poles: poles(&join(p, "lateral_poles"), c.lateral_poles, 4)?,
+        position_poles: poles(&join(p, "position_poles"), c.position_poles, 4, slow)?,
+        delta_poles: poles(&join(p, "delta_poles"), c.delta_poles, 2, slow)?,
+        along_poles: poles(&join(p, "along_poles"), c.along_poles, 2, slow)?,
+        lateral_poles: poles(&join(p, "lateral_poles"), c.lateral_poles, 4, slow)?,
+        translation_poles: poles(&join(p, "translation_poles"), c.translation_poles, 2, slow)?,
+        attitude_poles: poles(
+            &join(p, "attitude_poles"),
+            c.attitude_poles,
+            2,
+            aerobat_control::DEFAULT_ATTITUDE_POLE,
+        )?,
     })
 }
 
