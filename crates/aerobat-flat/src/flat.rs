@@ -384,20 +384,20 @@ impl<T: PositionTrajectory> FlatReference<T> {
             }
         };
         let ez = ez_minimal.as_ref().unwrap_or(&axis);
-        let w = angular_velocity_from_columns::<N, M>(&ex, &ey, ez);
+        let (w, rest) = out.omega_derivatives.split_at_mut(M);
+        angular_velocity_from_columns::<N, M>(&ex, &ey, ez, w);
+        rest.fill(Vector3::zeros());
         let frame = Matrix3::from_columns(&[ex[0], ey[0], ez[0]]);
         // The position jet, t and gravity are finite (checked above and at construction); the
         // rest is checked branch-free as the jet was (this is `ReferenceSample::is_finite`
         // restricted to the computed entries).
         let mut check = FiniteCheck::new();
-        check.vector(&frame).vectors(&w).slice(&norm[..3]);
+        check.vector(&frame).vectors(w).slice(&norm[..3]);
         if !check.all_finite() {
             return Err(ReferenceError::NonFinite { t });
         }
         out.t = t;
         out.world_from_reference = Rotation3::from_matrix_unchecked(frame);
-        out.omega_derivatives[..M].copy_from_slice(&w);
-        out.omega_derivatives[M..].fill(Vector3::zeros());
         out.specific_thrust = [norm[0], norm[1], norm[2]];
         out.gravity_world = self.gravity_world;
         out.order = if N == 5 {

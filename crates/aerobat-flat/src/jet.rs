@@ -213,8 +213,8 @@ pub(crate) fn angular_velocity<const N: usize>(r: &[Matrix3<f64>; N]) -> [Vector
     w
 }
 
-/// The jet ω..ω⁽ᴹ⁻¹⁾ of ω = vee(Rᵀ Ṙ) (body coordinates) from the column jets of
-/// R = [e_x e_y e_z] (e_x to order M − 1, e_y and e_z to order N − 1 = M), without matrix
+/// Writes into `w[..M]` the jet ω..ω⁽ᴹ⁻¹⁾ of ω = vee(Rᵀ Ṙ) (body coordinates) from the column
+/// jets of R = [e_x e_y e_z] (e_x to order M − 1, e_y and e_z to order N − 1 = M), without matrix
 /// products: (Rᵀ Ṙ)ᵢⱼ = eᵢ·ėⱼ, so ω = (e_z·ė_y, e_x·ė_z, e_y·ė_x) with e_y·ė_x = −e_x·ė_y, and
 /// by Leibniz ω⁽ᵏ⁾ = Σ_{i=0}^{k} C(k,i) (e_z⁽ⁱ⁾·e_y⁽ᵏ⁻ⁱ⁺¹⁾, e_x⁽ⁱ⁾·e_z⁽ᵏ⁻ⁱ⁺¹⁾, −e_x⁽ⁱ⁾·e_y⁽ᵏ⁻ⁱ⁺¹⁾).
 ///
@@ -224,15 +224,15 @@ pub(crate) fn angular_velocity_from_columns<const N: usize, const M: usize>(
     x: &[Vector3<f64>; M],
     y: &[Vector3<f64>; N],
     z: &[Vector3<f64>; N],
-) -> [Vector3<f64>; M] {
+    w: &mut [Vector3<f64>],
+) {
     const {
         assert!(
             M + 1 == N,
             "the columns are needed to one order more than ω"
         )
     };
-    let mut w = [Vector3::zeros(); M];
-    for (k, wk) in w.iter_mut().enumerate() {
+    for (k, wk) in w[..M].iter_mut().enumerate() {
         let (mut wx, mut wy, mut wz) = (0.0, 0.0, 0.0);
         for i in 0..=k {
             let c = BINOM[k][i];
@@ -242,7 +242,6 @@ pub(crate) fn angular_velocity_from_columns<const N: usize, const M: usize>(
         }
         *wk = Vector3::new(wx, wy, -wz);
     }
-    w
 }
 
 /// The cross product of a vector jet with a constant vector: (a × h)⁽ᵏ⁾ = a⁽ᵏ⁾ × h.
