@@ -355,11 +355,7 @@ impl RigidBodyParams {
     #[must_use]
     #[inline(always)]
     pub fn inertia_times(&self, v: &Vector3<f64>) -> Vector3<f64> {
-        if self.diagonal {
-            self.inertia.diagonal().component_mul(v)
-        } else {
-            self.inertia * v
-        }
+        self.times(&self.inertia, v)
     }
 
     /// Θ⁻¹·v (body coordinates): `inertia_inverse() * v`, diagonal fast path as for
@@ -367,10 +363,17 @@ impl RigidBodyParams {
     #[must_use]
     #[inline(always)]
     pub fn inertia_inverse_times(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        self.times(&self.inertia_inverse, v)
+    }
+
+    /// `m · v` for Θ or Θ⁻¹: only the diagonal products when Θ is diagonal (then so is Θ⁻¹),
+    /// bit for bit the full product there.
+    #[inline(always)]
+    fn times(&self, m: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
         if self.diagonal {
-            self.inertia_inverse.diagonal().component_mul(v)
+            m.diagonal().component_mul(v)
         } else {
-            self.inertia_inverse * v
+            m * v
         }
     }
 }
