@@ -204,7 +204,7 @@ impl Integrator {
     ) -> S {
         let Ok(k1) = field.eval(t, x);
         let Ok(x1) = match self {
-            Self::Rk4 => rkmk4_with_first_stage(x, t, h, k1, field, 1.0),
+            Self::Rk4 => rkmk4_inlined(x, t, h, k1, field, 1.0),
             Self::Euler => {
                 let mut x1 = x.retract(&k1, h);
                 x1.normalize();
@@ -273,6 +273,22 @@ pub fn euler_step<S: State, E>(
 /// convention (−1 gives the textbook signs, 0 drops the commutators; both only for the tests
 /// that show why the sign matters).
 pub(crate) fn rkmk4_with_first_stage<S: State, V: VectorField<S>>(
+    x: &S,
+    t: f64,
+    h: f64,
+    k1: S::Tangent,
+    f: &mut V,
+    commutator_sign: f64,
+) -> Result<S, V::Error> {
+    rkmk4_inlined(x, t, h, k1, f, commutator_sign)
+}
+
+/// [`rkmk4_with_first_stage`] inlined into its caller: for the held-command step, whose stages
+/// are small, so that the state is not returned through memory and copied (−167 instructions a
+/// quasi-static sampled step). Not for closure fields that carry a control law: inlining the
+/// three stage calls there made the continuous-time step slower (1.29 → 1.42 µs).
+#[inline(always)]
+fn rkmk4_inlined<S: State, V: VectorField<S>>(
     x: &S,
     t: f64,
     h: f64,
