@@ -150,6 +150,7 @@ pub(crate) struct QuasiStaticSolution {
 impl QuasiStaticFeedback {
     /// Steps 1–5 of the law with the error dynamics written in `frame` (the input is already
     /// checked finite and `attitude` is D = R_Rᵀ R, used by the torsion feedback).
+    #[inline(always)]
     pub(crate) fn solve_in_frame(
         &self,
         x: &RigidBodyState,

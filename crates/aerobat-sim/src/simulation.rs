@@ -284,8 +284,10 @@ struct Start<P: Plant, C: Controller> {
 struct Recorder<S> {
     sink: S,
     metrics: MetricsAccumulator,
-    /// Time and true rigid-body state of the last recorded instant.
-    last: Option<(f64, RigidBodyState)>,
+    /// Time of the last recorded instant (`None` before the first).
+    last_t: Option<f64>,
+    /// The true rigid-body state of the last recorded instant (meaningless before the first).
+    last_rigid_body: RigidBodyState,
     steps: usize,
 }
 
@@ -325,7 +327,14 @@ impl<S: TraceSink> Recorder<S> {
             let row = TraceRow::from_error(t, &rb, r, &error, wrench, &actuation, diagnostics);
             self.sink.record(&row)?;
         }
-        self.last = Some((t, rb));
+        self.last_t = Some(t);
+        // Field by field: the 144-byte state in one piece is an out-of-line `memcpy` call at
+        // every step (x86-64 inlines copies up to 128 bytes), the parts are a few moves each.
+        let last = &mut self.last_rigid_body;
+        last.position_world = rb.position_world;
+        last.velocity_world = rb.velocity_world;
+        last.world_from_body = rb.world_from_body;
+        last.omega_body = rb.omega_body;
         Ok(())
     }
 }
@@ -396,7 +405,8 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
         let mut recorder = Recorder {
             sink: Decimate::new(sink, self.config.decimation),
             metrics: MetricsAccumulator::new(self.config.settling_threshold),
-            last: None,
+            last_t: None,
+            last_rigid_body: self.initial_rigid_body,
             steps: 0,
         };
         let mut result = if self.config.control_period.is_some() {
@@ -410,10 +420,10 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
         }
         RunReport {
             result,
-            t_end: recorder.last.map_or(self.config.t0, |(t, _)| t),
+            t_end: recorder.last_t.unwrap_or(self.config.t0),
             steps: recorder.steps,
             metrics: recorder.metrics.finish(),
-            final_rigid_body: recorder.last.map_or(self.initial_rigid_body, |(_, rb)| rb),
+            final_rigid_body: recorder.last_rigid_body,
         }
     }
 
@@ -644,11 +654,15 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
             };
             if control_instant {
                 let truth = self.plant.rigid_body(&x);
+                let noisy;
                 let measured = match &self.config.noise {
-                    Some(noise) => crate::random::measure(&truth, noise, &mut rng),
-                    None => truth,
+                    Some(noise) => {
+                        noisy = crate::random::measure(&truth, noise, &mut rng);
+                        &noisy
+                    }
+                    None => &truth,
                 };
-                let out = self.control(t, t, &measured, &z, &r)?;
+                let out = self.control(t, t, measured, &z, &r)?;
                 watch.check(t, t, &out.diagnostics)?;
                 watch.advance(t, &out.diagnostics);
                 delay_line[slot] = out.wrench;
