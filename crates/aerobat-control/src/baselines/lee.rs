@@ -18,7 +18,7 @@ use super::{
 };
 use crate::error::ControlDesignError;
 use crate::gains::{Pole, ScalarGains};
-use crate::inversion::check_finite;
+use crate::inversion::{check_finite, torque_for};
 
 /// Gains of [`LeeController`], mass- and inertia-normalized so that the loops have the poles
 /// they were designed from:
@@ -314,15 +314,23 @@ impl LeeController {
                 }
                 let b2 = normalized(&c, margin);
                 let b1 = cross(&b2, &b3);
-                let columns = |k: usize| Matrix3::from_columns(&[b1[k], b2[k], b3[k]]);
-                let rd = columns(0);
-                let rd_t = rd.transpose();
+                // vee (the skew part) of R_dᵀR_d⁽ᵏ⁾, whose (i, j) entry is bᵢ·bⱼ⁽ᵏ⁾: six of
+                // its nine entries.
+                let skew_part = |k: usize| {
+                    Vector3::new(
+                        0.5 * (b3[0].dot(&b2[k]) - b2[0].dot(&b3[k])),
+                        0.5 * (b1[0].dot(&b3[k]) - b3[0].dot(&b1[k])),
+                        0.5 * (b2[0].dot(&b1[k]) - b1[0].dot(&b2[k])),
+                    )
+                };
                 Ok(LeeDesired {
-                    world_from_desired: Rotation3::from_matrix_unchecked(rd),
-                    omega_desired: vee(&(rd_t * columns(1))),
+                    world_from_desired: Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
+                        b1[0], b2[0], b3[0],
+                    ])),
+                    omega_desired: skew_part(1),
                     // R_dᵀR̈_d = hat(ω̇_d) + hat(ω_d)², whose second term is symmetric: vee
                     // (the skew part) drops it.
-                    omega_desired_dot: vee(&(rd_t * columns(2))),
+                    omega_desired_dot: skew_part(2),
                     specific_force_world: jet[0],
                     heading_margin: margin,
                 })
@@ -353,16 +361,15 @@ impl Controller for LeeController {
         let rot = &x.world_from_body;
         let w = &x.omega_body;
         let body_from_desired = rot.inverse() * desired.world_from_desired;
-        // ½ vee(R_dᵀR − RᵀR_d) = vee(R_dᵀR), vee taking the skew part.
-        let e_r = vee((desired.world_from_desired.inverse() * rot).matrix());
+        // ½ vee(R_dᵀR − RᵀR_d) = vee(R_dᵀR), vee taking the skew part, and R_dᵀR is the
+        // transpose of RᵀR_d, whose skew part is the negative.
+        let e_r = -vee(body_from_desired.matrix());
         let omega_desired_body = body_from_desired * desired.omega_desired;
         let e_w = w - omega_desired_body;
         let k = self.gains.attitude().coefficients();
-        let theta = self.params.inertia();
-        let torque = theta
-            * (-(e_r * k[0]) - e_w * k[1] - w.cross(&omega_desired_body)
-                + body_from_desired * desired.omega_desired_dot)
-            + w.cross(&(theta * w));
+        let angular_acceleration = -(e_r * k[0]) - e_w * k[1] - w.cross(&omega_desired_body)
+            + body_from_desired * desired.omega_desired_dot;
+        let torque = torque_for(&self.params, w, &angular_acceleration);
         let specific_thrust = desired
             .specific_force_world
             .dot(&rot.matrix().column(2).into_owned());

@@ -31,7 +31,7 @@ pub use euler::{EulerCascade, EulerFeedforward, EulerGains};
 pub use inertial::{DEFAULT_HORIZONTAL_THRESHOLD, InertialQuasiStatic};
 pub use lee::{LeeAttitude, LeeController, LeeDesired, LeeGains};
 
-use aerobat_core::{ReferenceSample, RigidBodyState};
+use aerobat_core::{FiniteCheck, ReferenceSample, RigidBodyState};
 use aerobat_so3::TiltTwist;
 use nalgebra::Vector3;
 
@@ -231,31 +231,34 @@ pub(crate) fn reference_heading(r: &ReferenceSample) -> Jet {
 }
 
 /// The attitude diagnostics every controller reports, from D = R_Rᵀ R: the tilt error
-/// α = atan2(√((D_zˣ)² + (D_zʸ)²), D_zᶻ), the twist δ of D = P·Δ (0 where undefined,
-/// 1 + D_zᶻ ≤ 1e-30) and D_zᶻ.
+/// α = ∠(ē_z, e_z) (as [`crate::AttitudeError::tilt_angle`] computes it, 2·atan(s/(1 + D_zᶻ))
+/// with s = √((D_zˣ)² + (D_zʸ)²) and the decomposition's margin; atan2(s, D_zᶻ) where the
+/// decomposition is undefined), the twist δ of D = P·Δ (0 where undefined, 1 + D_zᶻ ≤ 1e-30)
+/// and D_zᶻ.
 #[inline]
 pub(crate) fn attitude_diagnostics(x: &RigidBodyState, r: &ReferenceSample) -> (f64, f64, f64) {
     let d = r.world_from_reference.inverse() * x.world_from_body;
     let m = d.matrix();
     let (dx, dy, dz) = (m[(0, 2)], m[(1, 2)], m[(2, 2)]);
-    let tilt = f64::atan2((dx * dx + dy * dy).sqrt(), dz);
-    let twist = TiltTwist::from_rotation(&d).map_or(0.0, |tt| tt.twist());
-    (tilt, twist, dz)
+    let s = (dx * dx + dy * dy).sqrt();
+    match TiltTwist::from_rotation(&d) {
+        Ok(tt) => (2.0 * libm::atan(s * tt.inv_margin()), tt.twist(), dz),
+        Err(_) => (f64::atan2(s, dz), 0.0, dz),
+    }
 }
 
-/// `true` when every diagnostic value is finite.
+/// `true` when every diagnostic value is finite (one branch-free [`FiniteCheck`]).
 #[inline]
 pub(crate) fn diagnostics_finite(d: &aerobat_core::Diagnostics) -> bool {
-    [
-        d.tilt_angle,
-        d.twist_angle,
-        d.thrust_axis_alignment,
-        d.free_fall_margin,
-        d.singularity_margin,
-    ]
-    .iter()
-    .chain(d.position_error_reference.iter())
-    .all(|v| v.is_finite())
+    let mut check = FiniteCheck::new();
+    check
+        .scalar(d.tilt_angle)
+        .scalar(d.twist_angle)
+        .scalar(d.thrust_axis_alignment)
+        .scalar(d.free_fall_margin)
+        .scalar(d.singularity_margin)
+        .vector(&d.position_error_reference);
+    check.all_finite()
 }
 
 #[cfg(test)]
