@@ -58,8 +58,10 @@ pub trait Plant {
     ) -> <Self::State as State>::Tangent {
         self.derivative(t, x, wrench_cmd)
     }
-    /// The rigid-body part of the state (what full-state feedback measures).
-    fn rigid_body(&self, x: &Self::State) -> RigidBodyState;
+    /// The rigid-body part of the state (what full-state feedback measures), borrowed: the
+    /// simulator reads it at every evaluation, and a 144-byte copy is an out-of-line `memcpy`
+    /// call on x86-64.
+    fn rigid_body<'a>(&self, x: &'a Self::State) -> &'a RigidBodyState;
     /// What the actuators apply at state `x` for the commanded wrench.
     fn actuation(&self, t: f64, x: &Self::State, wrench_cmd: &Wrench) -> Actuation;
 }
@@ -92,7 +94,8 @@ impl<P: Plant + ?Sized> Plant for &P {
     ) -> <Self::State as State>::Tangent {
         (**self).nominal_derivative(t, x, wrench_cmd)
     }
-    fn rigid_body(&self, x: &Self::State) -> RigidBodyState {
+    #[inline(always)]
+    fn rigid_body<'a>(&self, x: &'a Self::State) -> &'a RigidBodyState {
         (**self).rigid_body(x)
     }
     fn actuation(&self, t: f64, x: &Self::State, wrench_cmd: &Wrench) -> Actuation {

@@ -586,8 +586,9 @@ impl Plant for Quadrotor {
         self.ideal_derivative(x, wrench_cmd)
     }
 
-    fn rigid_body(&self, x: &RigidBodyState) -> RigidBodyState {
-        *x
+    #[inline(always)]
+    fn rigid_body<'a>(&self, x: &'a RigidBodyState) -> &'a RigidBodyState {
+        x
     }
 
     fn actuation(&self, _t: f64, _x: &RigidBodyState, wrench_cmd: &Wrench) -> Actuation {
@@ -685,8 +686,9 @@ impl Plant for LaggedQuadrotor {
         )
     }
 
-    fn rigid_body(&self, x: &LaggedState) -> RigidBodyState {
-        x.0
+    #[inline(always)]
+    fn rigid_body<'a>(&self, x: &'a LaggedState) -> &'a RigidBodyState {
+        &x.0
     }
 
     /// The rotor forces of the state (clamped into the limits), their wrench, and the

@@ -21,7 +21,7 @@ use std::time::Duration;
 use aerobat_control::{
     EulerCascade, EulerGains, InertialQuasiStatic, LeeController, LeeGains, QuasiStaticGains,
 };
-use aerobat_core::{Controller, Plant, Reference, RigidBodyState, Wrench};
+use aerobat_core::{Controller, Plant, RigidBodyState, Wrench};
 use aerobat_plant::Quadrotor;
 use aerobat_sim::{Campaign, CsvTraceWriter, Integrator, SimConfig, Simulation, rk4_step};
 use criterion::{
@@ -33,7 +33,7 @@ use rand::RngExt;
 #[path = "support/scenario.rs"]
 mod scenario;
 
-use scenario::{DT, SampledLoop, circle, dynamic, quasi_static, start};
+use scenario::{ContinuousLoop, DT, SampledLoop, circle, dynamic, quasi_static, start};
 
 fn sampled(duration: f64) -> SimConfig {
     SimConfig::new(DT, duration).with_control_period(DT)
@@ -75,8 +75,6 @@ where
 {
     let plant = Quadrotor::reference();
     let reference = circle();
-    // Sampled to the law's order, as `Simulation` does.
-    let order = controller.reference_order();
 
     // Sampled-data step: the state advances along the flight from one iteration to the next.
     {
@@ -91,41 +89,10 @@ where
     // stage time, as `Simulation` samples it (the two midpoint stages share t + h/2 and the
     // last stage is the next step's first, so two samples a step).
     {
-        let mut t = 0.0;
-        let x0 = start();
-        let r0 = reference
-            .sample_to_order(0.0, order)
-            .expect("regular reference");
-        let mut state = (x0, controller.initial_state(0.0, &x0, &r0));
-        let mut cache = [(0.0, r0), (f64::NAN, r0)];
-        let mut older = 1;
+        let mut continuous_loop = ContinuousLoop::new(controller, &reference);
         let mut group = c.benchmark_group("sim/step_continuous");
         group.bench_function(name, |b| {
-            b.iter(|| {
-                state = rk4_step(&state, t, DT, |ts, (x, z)| {
-                    let slot = match cache.iter().position(|(tc, _)| *tc == ts) {
-                        Some(i) => i,
-                        None => {
-                            let i = older;
-                            reference
-                                .sample_into(ts, order, &mut cache[i].1)
-                                .expect("regular reference");
-                            cache[i].0 = ts;
-                            older = 1 - i;
-                            i
-                        }
-                    };
-                    let out = controller
-                        .evaluate(ts, &plant.rigid_body(x), z, &cache[slot].1)
-                        .expect("regular evaluation");
-                    Ok::<_, Infallible>((
-                        plant.derivative(ts, x, &out.wrench),
-                        out.state_derivative,
-                    ))
-                })
-                .expect("infallible");
-                t += DT;
-            });
+            b.iter(|| continuous_loop.step(&plant, controller, &reference));
         });
         group.finish();
     }

@@ -1,9 +1,10 @@
 //! A deterministic cost probe for the closed loop, for use under valgrind where wall-clock
 //! benchmarks are too noisy to compare two builds: `instruction_count <law> <loop> <steps>` flies
 //! the `sim` bench's scenario (reference vehicle, 1 m circle at 0.2 Hz, fixed heading, from rest)
-//! with `<law>` = `dynamic` | `quasi-static` for `<steps>` steps of 1 ms, either as the bench's
-//! bare sampled-data step (`step`: reference sample, one evaluation, RKMK4) or as a full
-//! sampled-data `Simulation` (`flight`, `()` sink). The instructions per step are the difference
+//! with `<law>` = `dynamic` | `quasi-static` for `<steps>` steps of 1 ms, as the bench's bare
+//! sampled-data step (`step`: reference sample, one evaluation, RKMK4), as its bare
+//! continuous-time step (`continuous`: the law at each of the four stages, two reference samples)
+//! or as a full sampled-data `Simulation` (`flight`, `()` sink). The instructions per step are the difference
 //! of two runs divided by the difference of their step counts, which cancels the setup:
 //!
 //! ```sh
@@ -24,28 +25,46 @@ use aerobat_sim::{SimConfig, Simulation};
 #[path = "../benches/support/scenario.rs"]
 mod scenario;
 
-use scenario::{DT, SampledLoop, circle, dynamic, quasi_static, start};
+use scenario::{ContinuousLoop, DT, SampledLoop, circle, dynamic, quasi_static, start};
 
-fn fly<C: Controller + Clone>(law: C, whole_simulation: bool, steps: u32) {
+/// Which loop to fly.
+#[derive(Clone, Copy)]
+enum Kind {
+    Step,
+    Continuous,
+    Flight,
+}
+
+fn fly<C: Controller + Clone>(law: C, kind: Kind, steps: u32) {
     let plant = Quadrotor::reference();
     let reference = circle();
-    if whole_simulation {
-        let config = SimConfig::new(DT, f64::from(steps) * DT).with_control_period(DT);
-        let sim =
-            Simulation::new(plant, law, reference, start(), config).expect("valid simulation");
-        black_box(sim.run(&mut ()));
-        return;
+    match kind {
+        Kind::Flight => {
+            let config = SimConfig::new(DT, f64::from(steps) * DT).with_control_period(DT);
+            let sim =
+                Simulation::new(plant, law, reference, start(), config).expect("valid simulation");
+            black_box(sim.run(&mut ()));
+        }
+        Kind::Step => {
+            let mut sampled_loop = SampledLoop::new(&law, &reference);
+            for _ in 0..steps {
+                sampled_loop.step(&plant, &law, &reference);
+            }
+            black_box(&sampled_loop);
+        }
+        Kind::Continuous => {
+            let mut continuous_loop = ContinuousLoop::new(&law, &reference);
+            for _ in 0..steps {
+                continuous_loop.step(&plant, &law, &reference);
+            }
+            black_box(&continuous_loop);
+        }
     }
-    let mut sampled_loop = SampledLoop::new(&law, &reference);
-    for _ in 0..steps {
-        sampled_loop.step(&plant, &law, &reference);
-    }
-    black_box(&sampled_loop);
 }
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: instruction_count <dynamic|quasi-static> <step|flight> <steps>";
+    let usage = "usage: instruction_count <dynamic|quasi-static> <step|continuous|flight> <steps>";
     let (Some(law), Some(kind), Some(steps)) = (args.get(1), args.get(2), args.get(3)) else {
         eprintln!("{usage}");
         return ExitCode::FAILURE;
@@ -54,17 +73,18 @@ fn main() -> ExitCode {
         eprintln!("{usage}\n<steps> must be a whole number, got {steps:?}");
         return ExitCode::FAILURE;
     };
-    let whole_simulation = match kind.as_str() {
-        "step" => false,
-        "flight" => true,
+    let kind = match kind.as_str() {
+        "step" => Kind::Step,
+        "continuous" => Kind::Continuous,
+        "flight" => Kind::Flight,
         other => {
             eprintln!("{usage}\nunknown loop {other:?}");
             return ExitCode::FAILURE;
         }
     };
     match law.as_str() {
-        "dynamic" => fly(dynamic(), whole_simulation, steps),
-        "quasi-static" => fly(quasi_static(), whole_simulation, steps),
+        "dynamic" => fly(dynamic(), kind, steps),
+        "quasi-static" => fly(quasi_static(), kind, steps),
         other => {
             eprintln!("{usage}\nunknown law {other:?}");
             return ExitCode::FAILURE;

@@ -16,6 +16,8 @@ use std::time::Instant;
 use aerobat_core::Controller;
 use aerobat_plant::Quadrotor;
 
+// The continuous-time loop of the shared scenario is not timed here.
+#[allow(dead_code)]
 #[path = "../benches/support/scenario.rs"]
 mod scenario;
 

@@ -98,7 +98,7 @@ impl RunReport {
 ///             angular_acceleration_body: Vector3::zeros(),
 ///         }
 ///     }
-///     fn rigid_body(&self, x: &RigidBodyState) -> RigidBodyState { *x }
+///     fn rigid_body<'a>(&self, x: &'a RigidBodyState) -> &'a RigidBodyState { x }
 ///     fn actuation(&self, _t: f64, _x: &RigidBodyState, w: &Wrench) -> Actuation {
 ///         Actuation { wrench: *w, rotor_forces: [w.thrust / 4.0; 4], saturation: 0.0 }
 ///     }
@@ -312,7 +312,7 @@ impl<S: TraceSink> Recorder<S> {
                 what: "trace row (actuation or diagnostics)",
             });
         }
-        let error = TrueError::new(&rb, r);
+        let error = TrueError::new(rb, r);
         self.metrics.record_step(&StepValues {
             t,
             position_error_world: &error.position_error_world,
@@ -324,7 +324,7 @@ impl<S: TraceSink> Recorder<S> {
             diagnostics,
         });
         if self.sink.keeps_rows() {
-            let row = TraceRow::from_error(t, &rb, r, &error, wrench, &actuation, diagnostics);
+            let row = TraceRow::from_error(t, rb, r, &error, wrench, &actuation, diagnostics);
             self.sink.record(&row)?;
         }
         self.last_t = Some(t);
@@ -525,7 +525,7 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
         let (x, z) = state;
         let r = cache.get(stage_t, |out| self.sample_into(t, stage_t, out))?;
         let rb = self.plant.rigid_body(x);
-        let out = self.control(t, stage_t, &rb, z, r)?;
+        let out = self.control(t, stage_t, rb, z, r)?;
         watch.check(t, stage_t, &out.diagnostics)?;
         let dx = self.plant_derivative(t, stage_t, x, &out.wrench)?;
         Ok(Evaluation {
@@ -657,10 +657,10 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
                 let noisy;
                 let measured = match &self.config.noise {
                     Some(noise) => {
-                        noisy = crate::random::measure(&truth, noise, &mut rng);
+                        noisy = crate::random::measure(truth, noise, &mut rng);
                         &noisy
                     }
-                    None => &truth,
+                    None => truth,
                 };
                 let out = self.control(t, t, measured, &z, &r)?;
                 watch.check(t, t, &out.diagnostics)?;

@@ -70,8 +70,8 @@ impl Plant for TestPlant {
         dx
     }
 
-    fn rigid_body(&self, x: &RigidBodyState) -> RigidBodyState {
-        *x
+    fn rigid_body<'a>(&self, x: &'a RigidBodyState) -> &'a RigidBodyState {
+        x
     }
 
     fn actuation(&self, _t: f64, _x: &RigidBodyState, w: &Wrench) -> Actuation {
