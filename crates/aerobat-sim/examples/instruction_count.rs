@@ -4,7 +4,8 @@
 //! with `<law>` = `dynamic` | `quasi-static` for `<steps>` steps of 1 ms, as the bench's bare
 //! sampled-data step (`step`: reference sample, one evaluation, RKMK4), as its bare
 //! continuous-time step (`continuous`: the law at each of the four stages, two reference samples)
-//! or as a full sampled-data `Simulation` (`flight`, `()` sink). The instructions per step are the difference
+//! or as a full `Simulation`, sampled-data (`flight`) or continuous-time (`continuous-flight`),
+//! with the `()` sink. The instructions per step are the difference
 //! of two runs divided by the difference of their step counts, which cancels the setup:
 //!
 //! ```sh
@@ -33,14 +34,18 @@ enum Kind {
     Step,
     Continuous,
     Flight,
+    ContinuousFlight,
 }
 
 fn fly<C: Controller + Clone>(law: C, kind: Kind, steps: u32) {
     let plant = Quadrotor::reference();
     let reference = circle();
     match kind {
-        Kind::Flight => {
-            let config = SimConfig::new(DT, f64::from(steps) * DT).with_control_period(DT);
+        Kind::Flight | Kind::ContinuousFlight => {
+            let mut config = SimConfig::new(DT, f64::from(steps) * DT);
+            if matches!(kind, Kind::Flight) {
+                config = config.with_control_period(DT);
+            }
             let sim =
                 Simulation::new(plant, law, reference, start(), config).expect("valid simulation");
             black_box(sim.run(&mut ()));
@@ -64,7 +69,7 @@ fn fly<C: Controller + Clone>(law: C, kind: Kind, steps: u32) {
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: instruction_count <dynamic|quasi-static> <step|continuous|flight> <steps>";
+    let usage = "usage: instruction_count <dynamic|quasi-static> <step|continuous|flight|continuous-flight> <steps>";
     let (Some(law), Some(kind), Some(steps)) = (args.get(1), args.get(2), args.get(3)) else {
         eprintln!("{usage}");
         return ExitCode::FAILURE;
@@ -77,6 +82,7 @@ fn main() -> ExitCode {
         "step" => Kind::Step,
         "continuous" => Kind::Continuous,
         "flight" => Kind::Flight,
+        "continuous-flight" => Kind::ContinuousFlight,
         other => {
             eprintln!("{usage}\nunknown loop {other:?}");
             return ExitCode::FAILURE;
