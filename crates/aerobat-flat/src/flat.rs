@@ -337,26 +337,8 @@ impl<T: PositionTrajectory> FlatReference<T> {
         };
         // The column jets of R_R: ē_x to order N − 2, ē_y to order N − 1, and ē_z (= the thrust
         // axis except for the minimal-rotation heading, whose frame jet is used as computed).
-        let (ex, ey, ez_minimal, heading_margin) = match &self.state {
-            HeadingState::Velocity => {
-                let (ex, ey, m) = columns_from_normal::<N, M>(
-                    &axis,
-                    &cross::<N>(&axis, &jet[1..]),
-                    self.thresholds.heading_margin,
-                )
-                .map_err(undefined)?;
-                (ex, ey, None, Some(m))
-            }
-            HeadingState::Fixed(h) => {
-                let (ex, ey, m) = columns_from_normal::<N, M>(
-                    &axis,
-                    &cross_constant(&axis, h),
-                    self.thresholds.heading_margin,
-                )
-                .map_err(undefined)?;
-                (ex, ey, None, Some(m))
-            }
-            HeadingState::MinimalRotation(table) => {
+        let (ex, ey, ez_minimal, heading_margin) =
+            if let HeadingState::MinimalRotation(table) = &self.state {
                 let axis_at = |s: f64| -> Result<([Vector3<f64>; 2], f64), ReferenceError> {
                     let j = self.trajectory.position_jet(s);
                     thrust_axis::<2>(&j, &self.gravity_world, self.thresholds.free_fall_margin, s)
@@ -381,8 +363,17 @@ impl<T: PositionTrajectory> FlatReference<T> {
                 let ey: [Vector3<f64>; N] = core::array::from_fn(|k| f[k].column(1).into_owned());
                 let ez: [Vector3<f64>; N] = core::array::from_fn(|k| f[k].column(2).into_owned());
                 (ex, ey, Some(ez), None)
-            }
-        };
+            } else {
+                // The velocity and fixed headings: ē_y along ē_z × c, one shared normalization.
+                let normal = match &self.state {
+                    HeadingState::Fixed(h) => cross_constant(&axis, h),
+                    _ => cross::<N>(&axis, &jet[1..]),
+                };
+                let (ex, ey, m) =
+                    columns_from_normal::<N, M>(&axis, &normal, self.thresholds.heading_margin)
+                        .map_err(undefined)?;
+                (ex, ey, None, Some(m))
+            };
         let ez = ez_minimal.as_ref().unwrap_or(&axis);
         let (w, rest) = out.omega_derivatives.split_at_mut(M);
         angular_velocity_from_columns::<N, M>(&ex, &ey, ez, w);
