@@ -286,7 +286,7 @@ struct Recorder<S> {
     metrics: MetricsAccumulator,
     /// Time of the last recorded instant (`None` before the first).
     last_t: Option<f64>,
-    /// The true rigid-body state of the last recorded instant (meaningless before the first).
+    /// The true rigid-body state of the last recorded instant (the initial state before the first).
     last_rigid_body: RigidBodyState,
     steps: usize,
 }
