@@ -132,10 +132,17 @@ impl AttitudeError {
     #[must_use]
     #[inline]
     pub fn tilt_angle(&self) -> f64 {
-        let m = self.reference_from_body.matrix();
-        let (x, y) = (m[(0, 2)], m[(1, 2)]);
-        2.0 * libm::atan((x * x + y * y).sqrt() * self.tilt_twist.inv_margin())
+        tilt_angle_of(&self.reference_from_body, &self.tilt_twist)
     }
+}
+
+/// α = 2·atan(s/(1 + D_zᶻ)) of [`AttitudeError::tilt_angle`], for `d` = D and its decomposition
+/// (shared with the baselines' diagnostics).
+#[inline]
+pub(crate) fn tilt_angle_of(d: &Rotation3<f64>, tilt_twist: &TiltTwist) -> f64 {
+    let m = d.matrix();
+    let (x, y) = (m[(0, 2)], m[(1, 2)]);
+    2.0 * libm::atan((x * x + y * y).sqrt() * tilt_twist.inv_margin())
 }
 
 /// Checks the inputs of a law for NaN and ∞ (the state, the controller state `z` and the

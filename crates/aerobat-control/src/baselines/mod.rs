@@ -240,10 +240,9 @@ pub(crate) fn attitude_diagnostics(x: &RigidBodyState, r: &ReferenceSample) -> (
     let d = r.world_from_reference.inverse() * x.world_from_body;
     let m = d.matrix();
     let (dx, dy, dz) = (m[(0, 2)], m[(1, 2)], m[(2, 2)]);
-    let s = (dx * dx + dy * dy).sqrt();
     match TiltTwist::from_rotation(&d) {
-        Ok(tt) => (2.0 * libm::atan(s * tt.inv_margin()), tt.twist(), dz),
-        Err(_) => (f64::atan2(s, dz), 0.0, dz),
+        Ok(tt) => (crate::inversion::tilt_angle_of(&d, &tt), tt.twist(), dz),
+        Err(_) => (f64::atan2((dx * dx + dy * dy).sqrt(), dz), 0.0, dz),
     }
 }
 
