@@ -1,22 +1,19 @@
 //! A branch-free "is every value finite?" accumulator for the hot paths, where the simulator and
-//! the laws check every state, reference sample and output they touch. Per value it ORs one
-//! integer word; the answer is one bit test at the end — no comparison per value and no
-//! floating-point dependency chain (a chain of `acc += v·0` costs four cycles a value).
+//! the laws check every state, reference sample and output they touch. Per value it ORs the bits
+//! of one product v·0 into a word; the answer is one bit test at the end — no comparison per value
+//! and no floating-point dependency chain (a chain of `acc += v·0` costs four cycles a value).
 
 use nalgebra::SMatrix;
 
 /// The exponent field of an IEEE-754 double.
 const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-/// One unit of the exponent field.
-const EXPONENT_UNIT: u64 = 0x0010_0000_0000_0000;
-/// The bit the exponent field carries into when it is all ones.
-const CARRY: u64 = 0x8000_0000_0000_0000;
 
 /// Accumulates whether every value seen is finite.
 ///
-/// A double is NaN or ±∞ exactly when its exponent field is all ones; adding one exponent unit
-/// to the field then carries into bit 63, and into no other case. OR is associative, so the
-/// compiler vectorizes the accumulation.
+/// v·0 is ±0 for every finite v (subnormals included) and NaN for NaN and ±∞, and ±0 is the only
+/// double with an empty exponent field: the OR of the products' bits has exponent bits exactly
+/// when some value was not finite. One multiplication and one OR a value (against a mask, an add
+/// and an OR on the integer bits), both associative, so the compiler vectorizes them.
 ///
 /// # Example
 /// ```
@@ -41,7 +38,7 @@ impl FiniteCheck {
     /// Takes one value.
     #[inline(always)]
     pub fn scalar(&mut self, value: f64) -> &mut Self {
-        self.0 |= (value.to_bits() & EXPONENT) + EXPONENT_UNIT;
+        self.0 |= (value * 0.0).to_bits();
         self
     }
 
@@ -76,6 +73,6 @@ impl FiniteCheck {
     #[must_use]
     #[inline(always)]
     pub fn all_finite(&self) -> bool {
-        self.0 & CARRY == 0
+        self.0 & EXPONENT == 0
     }
 }
