@@ -218,6 +218,58 @@ fn decomposition_reconstructs_d_and_p_maps_ez_to_dz() {
     assert!(checked > RANDOM_CASES);
 }
 
+/// The half-angle `TwistComponents::angle` agrees with `atan2` to a few ulp of π on a fine grid,
+/// at the branch switch cos = 0, at ±π and at pairs off the unit circle by rounding, and keeps
+/// the range (−π, π].
+#[test]
+fn twist_angle_matches_atan2() {
+    let tolerance = 4.0 * f64::EPSILON * PI;
+    let check = |sin: f64, cos: f64| {
+        let angle = TwistComponents { sin, cos }.angle();
+        let mut expected = libm::atan2(sin, cos);
+        if expected <= -PI {
+            expected += 2.0 * PI;
+        }
+        assert!(angle > -PI && angle <= PI, "({sin:e}, {cos:e}) -> {angle}");
+        assert!(
+            (angle - expected).abs() <= tolerance,
+            "({sin:e}, {cos:e}): {angle} vs atan2 {expected}"
+        );
+    };
+    let n = 100_000;
+    for i in 0..=n {
+        let delta = -PI + 2.0 * PI * f64::from(i) / f64::from(n);
+        let (s, c) = delta.sin_cos();
+        check(s, c);
+        // Off the unit circle by a few ulp, as Δ = PᵀD is.
+        check(
+            s * (1.0 + 3.0 * f64::EPSILON),
+            c * (1.0 - 2.0 * f64::EPSILON),
+        );
+    }
+    for &(s, c) in &[
+        (0.0, 1.0),
+        (-0.0, 1.0),
+        (0.0, -1.0),
+        (-0.0, -1.0),
+        (1e-300, -1.0),
+        (-1e-300, -1.0),
+        (-1e-17, -1.0),
+        (1.0, 0.0),
+        (-1.0, 0.0),
+        (1.0, -0.0),
+        (-1.0, -0.0),
+        (1.0, 1e-17),
+        (1.0, -1e-17),
+    ] {
+        check(s, c);
+    }
+    let angle = |sin, cos| TwistComponents { sin, cos }.angle();
+    assert_eq!(angle(-0.0, -1.0), PI);
+    assert!(angle(f64::NAN, 1.0).is_nan());
+    assert!(angle(0.5, f64::NAN).is_nan());
+}
+
 #[test]
 fn p_is_the_minimal_angle_solution() {
     // Appendix A: no P·Rz(β) has a smaller rotation angle than P.

@@ -6,8 +6,9 @@
 //! Errata (see the paper's NOTES.md): the printed Δ matrix and eq. (9) have garbled indices; the
 //! twist is δ = atan2(D₁₀ − D₀₁, D₀₀ + D₁₁) (0-based row, column), because the upper-left 2×2
 //! block of D is the symmetric block S of P times Rz₂(δ) and tr S = 1 + D_zᶻ > 0. That form loses
-//! ε/(1 + D_zᶻ) near the singular set, so δ is computed as atan2(Δ₁₀, Δ₀₀) with Δ = PᵀD, which is
-//! accurate to rounding at every margin (the tests check both forms against each other).
+//! ε/(1 + D_zᶻ) near the singular set, so δ is computed as atan2(Δ₁₀, Δ₀₀) with Δ = PᵀD (by its
+//! half-angle form, [`TwistComponents::angle`]), which is accurate to rounding at every margin
+//! (the tests check both forms against each other).
 //! The factor 1/(1 + D_zᶻ) is evaluated as (1 − D_zᶻ)/((D_zˣ)² + (D_zʸ)²) when D_zᶻ < 0,
 //! which has no cancellation near the singular set D_zᶻ = −1.
 
@@ -49,7 +50,16 @@ fn one_plus_z(x: f64, y: f64, z: f64) -> f64 {
     }
 }
 
-/// Wraps an angle from `atan2` (in [−π, π]) into (−π, π].
+/// `true` when every entry of `m` is finite, branch-free: v·0 is ±0 for finite v and NaN
+/// otherwise, so the OR of the products' bits has exponent bits exactly when an entry is not
+/// finite (the test of `aerobat_core::FiniteCheck`, which sits above this crate).
+#[inline]
+fn all_finite(m: &Matrix3<f64>) -> bool {
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    m.iter().fold(0, |bits, v| bits | (v * 0.0).to_bits()) & EXPONENT == 0
+}
+
+/// Wraps an angle in [−π, π] into (−π, π].
 #[inline]
 fn wrap_half_open(angle: f64) -> f64 {
     if angle <= -PI {
@@ -70,11 +80,32 @@ pub struct TwistComponents {
 }
 
 impl TwistComponents {
-    /// δ = atan2(sin, cos) ∈ (−π, π].
+    /// δ = atan2(sin, cos) ∈ (−π, π], by the half-angle identity tan(δ/2) = sin/(1 + cos) =
+    /// (1 − cos)/sin for a pair on the unit circle (to rounding): 2·atan(sin/(1 + cos)) when
+    /// cos ≥ 0, ±π − 2·atan(sin/(1 − cos)) when cos < 0. Each ratio lies in [−1, 1] and its
+    /// denominator in [1, 2], so there is no cancellation, and one `atan` costs half an `atan2`
+    /// (the laws take δ at every evaluation). Within a few ulp of `atan2(sin, cos)` (tested).
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_so3::TwistComponents;
+    /// use approx::assert_relative_eq;
+    /// let d = 2.5_f64;
+    /// let c = TwistComponents { sin: d.sin(), cos: d.cos() };
+    /// assert_relative_eq!(c.angle(), 2.5, epsilon = 1e-15);
+    /// assert_eq!(TwistComponents { sin: -0.0, cos: -1.0 }.angle(), std::f64::consts::PI);
+    /// ```
     #[must_use]
     #[inline]
     pub fn angle(&self) -> f64 {
-        wrap_half_open(libm::atan2(self.sin, self.cos))
+        let (sin, cos) = (self.sin, self.cos);
+        if cos >= 0.0 {
+            2.0 * libm::atan(sin / (1.0 + cos))
+        } else {
+            // −0 ≥ 0: δ = π, not −π, at (−0, −1); a tiny negative sin rounds to −π, wrapped too.
+            let half_turn = if sin >= 0.0 { PI } else { -PI };
+            wrap_half_open(half_turn - 2.0 * libm::atan(sin / (1.0 - cos)))
+        }
     }
 }
 
@@ -137,7 +168,7 @@ impl TiltTwist {
         min_margin: f64,
     ) -> Result<Self, So3Error> {
         let m = d.matrix();
-        if !m.iter().all(|v| v.is_finite()) {
+        if !all_finite(m) {
             return Err(So3Error::NonFinite {
                 what: "TiltTwist::from_rotation",
             });
