@@ -12,8 +12,8 @@ const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
 ///
 /// v·0 is ±0 for every finite v (subnormals included) and NaN for NaN and ±∞, and ±0 is the only
 /// double with an empty exponent field: the OR of the products' bits has exponent bits exactly
-/// when some value was not finite. One multiplication and one OR a value (against a mask, an add
-/// and an OR on the integer bits), both associative, so the compiler vectorizes them.
+/// when some value was not finite. One multiplication and one OR a value, and the OR is
+/// associative, so the compiler vectorizes the accumulation.
 ///
 /// # Example
 /// ```

@@ -29,7 +29,7 @@ const STEPS_PER_ROUND: u32 = 100_000;
 /// One period of the scenario's circle (0.2 Hz) in steps of [`DT`].
 const PERIOD_STEPS: usize = 5000;
 
-/// ns per step of `steps` calls of `step`.
+/// The mean wall-clock time of one call of `step`, ns, over [`STEPS_PER_ROUND`] calls.
 fn time_per_step(mut step: impl FnMut()) -> f64 {
     let start = Instant::now();
     for _ in 0..STEPS_PER_ROUND {
