@@ -271,3 +271,113 @@ pub fn designed_quasi_static_error(
         linear_ode_solution::<2>(gains.along().coefficients(), &[dbar0.z, dbar1.z], t)[0],
     )
 }
+
+/// x(t) of a designed error ODE given as its coefficients, lowest first (any order 2…5), from
+/// `initial` = (x, ẋ, …)(0); for an ODE with the integral of the error as its lowest state
+/// (one coefficient more than `initial` has entries) the integral starts at 0 and the returned
+/// value is the error itself, not its integral.
+#[must_use]
+pub fn designed_error(coefficients: &[f64], initial: &[f64], t: f64) -> f64 {
+    let with_integral = coefficients.len() == initial.len() + 1;
+    let mut start = [0.0; 6];
+    let offset = usize::from(with_integral);
+    start[offset..offset + initial.len()].copy_from_slice(initial);
+    let n = coefficients.len();
+    let pick = |x: &[f64]| x[offset];
+    match n {
+        2 => pick(&linear_ode_solution::<2>(
+            &[coefficients[0], coefficients[1]],
+            &[start[0], start[1]],
+            t,
+        )),
+        3 => pick(&linear_ode_solution::<3>(
+            &core::array::from_fn(|i| coefficients[i]),
+            &core::array::from_fn(|i| start[i]),
+            t,
+        )),
+        4 => pick(&linear_ode_solution::<4>(
+            &core::array::from_fn(|i| coefficients[i]),
+            &core::array::from_fn(|i| start[i]),
+            t,
+        )),
+        5 => pick(&linear_ode_solution::<5>(
+            &core::array::from_fn(|i| coefficients[i]),
+            &core::array::from_fn(|i| start[i]),
+            t,
+        )),
+        _ => panic!("designed_error: order {n} not supported"),
+    }
+}
+
+/// (d, ḋ, d̈, d⁽³⁾)(0) of the dynamic feedback, per world axis (rows), from `x0`, ξ(0) and `r0`.
+#[must_use]
+pub fn dynamic_initial_jet(
+    x0: &RigidBodyState,
+    xi0: &Vector2<f64>,
+    r0: &ReferenceSample,
+) -> [[f64; 4]; 3] {
+    let r = x0.world_from_body.matrix();
+    let e3 = Vector3::z();
+    let jet = &r0.position_derivatives;
+    let d = x0.position_world - jet[0];
+    let d1 = x0.velocity_world - jet[1];
+    let d2 = r0.gravity_world + r * e3 * xi0.x - jet[2];
+    let d3 = r * x0.omega_body.cross(&e3) * xi0.x + r * e3 * xi0.y - jet[3];
+    core::array::from_fn(|i| [d[i], d1[i], d2[i], d3[i]])
+}
+
+/// (δ, δ̇)(0) that `x0` implies against `r0`.
+#[must_use]
+pub fn twist_initial(x0: &RigidBodyState, r0: &ReferenceSample) -> [f64; 2] {
+    let d = r0.world_from_reference.inverse() * x0.world_from_body;
+    let tt = TiltTwist::from_rotation(&d).expect("initial state away from the singular set");
+    let omega_d = x0.omega_body - d.inverse() * r0.omega_reference();
+    [tt.twist(), tt.rates_from_omega(&omega_d).z]
+}
+
+/// The designed d̄(t) of the quasi-static feedback with (or without) integral action: along ē_z
+/// the ODE of `along` (coefficients lowest first: 2 plain, 3 with ∫d̄ᶻ), across the ODE of
+/// `lateral` (4 or 5 each), from the initial derivatives the force balance implies (as
+/// [`designed_quasi_static_error`], with d̄⁽³⁾ᶻ(0) = −λ₁d̄̈ᶻ − λ₀d̄̇ᶻ − λ₋₁d̄ᶻ when integrating).
+#[must_use]
+pub fn designed_quasi_static_integral_error(
+    along: &[f64],
+    lateral: [&[f64]; 2],
+    x0: &RigidBodyState,
+    r0: &ReferenceSample,
+    t: f64,
+) -> Vector3<f64> {
+    let rr_t = r0.world_from_reference.inverse();
+    let w = hat(&r0.omega_derivatives[0]);
+    let w1 = hat(&r0.omega_derivatives[1]);
+    let w2 = hat(&r0.omega_derivatives[2]);
+    let m1 = w;
+    let m2 = w1 + w * w;
+    let m3: Matrix3<f64> = w2 + w1 * w + w * w1 * 2.0 + w * w * w;
+    let jet = &r0.position_derivatives;
+    let dbar0 = rr_t * (x0.position_world - jet[0]);
+    let dbar1 = rr_t * (x0.velocity_world - jet[1]) - r0.omega_derivatives[0].cross(&dbar0);
+    let (integral, lz0, lz1) = match along.len() {
+        2 => (0.0, along[0], along[1]),
+        3 => (along[0], along[1], along[2]),
+        n => panic!("along-axis order {n}"),
+    };
+    let d = rr_t * x0.world_from_body;
+    let dz = d * Vector3::z();
+    let q = rr_t * (jet[2] - r0.gravity_world) + m1 * dbar1 * 2.0 + m2 * dbar0;
+    let dbar2_z = -lz1 * dbar1.z - lz0 * dbar0.z;
+    let xi1 = (q.z + dbar2_z) / dz.z;
+    let dbar2 = Vector3::new(dz.x * xi1 - q.x, dz.y * xi1 - q.y, dbar2_z);
+    let s = rr_t * jet[3] + m1 * dbar2 * 3.0 + m2 * dbar1 * 3.0 + m3 * dbar0;
+    let u = d * x0.omega_body.cross(&Vector3::z()) * xi1;
+    let dbar3_z = -lz1 * dbar2_z - lz0 * dbar1.z - integral * dbar0.z;
+    let xi2 = (s.z + dbar3_z - u.z) / dz.z;
+    let dbar3 = Vector3::new(u.x + dz.x * xi2 - s.x, u.y + dz.y * xi2 - s.y, dbar3_z);
+    let lateral_at =
+        |i: usize| designed_error(lateral[i], &[dbar0[i], dbar1[i], dbar2[i], dbar3[i]], t);
+    Vector3::new(
+        lateral_at(0),
+        lateral_at(1),
+        designed_error(along, &[dbar0.z, dbar1.z], t),
+    )
+}

@@ -6,14 +6,24 @@
 //! order) are compared with the closed-form solutions of their ODEs from the initial derivatives
 //! the initial state implies. The difference must be RK4 truncation: ≤ 1e-7 at dt = 1e-3 and
 //! ≈ 16× smaller at dt/2 wherever it is above rounding.
+//!
+//! The integral variants are held to the same standard: with 5 position poles (3 along ē_z for
+//! the quasi-static law) and 3 twist poles the error is the designed 5th- / 3rd-order ODE with
+//! the integral starting at 0, and switching the estimator on (consistent start) changes
+//! nothing beyond rounding.
 
-use aerobat_control::{DynamicFeedback, DynamicGains, Pole, QuasiStaticFeedback, QuasiStaticGains};
+use aerobat_control::{
+    DynamicFeedback, DynamicGains, Estimator, EstimatorKind, IntegralDynamicFeedback,
+    IntegralDynamicGains, IntegralQuasiStaticFeedback, IntegralQuasiStaticGains, Pole,
+    QuasiStaticFeedback, QuasiStaticGains,
+};
 use aerobat_core::{Controller, Reference, RigidBodyParams, RigidBodyState};
 use aerobat_plant::Quadrotor;
 use aerobat_sim::{SimConfig, Simulation, TraceRow};
 use aerobat_tests::{
-    Scenario, designed_dynamic_error, designed_quasi_static_error, designed_twist, loop_scenario,
-    min_snap_scenario, paper_scenario,
+    Scenario, designed_dynamic_error, designed_error, designed_quasi_static_error,
+    designed_quasi_static_integral_error, designed_twist, dynamic_initial_jet, loop_scenario,
+    min_snap_scenario, paper_scenario, twist_initial,
 };
 use nalgebra::Vector3;
 
@@ -200,4 +210,139 @@ fn dynamic_feedback_error_is_the_designed_ode_on_a_min_snap_course() {
 fn quasi_static_feedback_error_is_the_designed_ode_on_a_min_snap_course() {
     let s = min_snap_scenario();
     check("quasi-static/min-snap", |dt| quasi_static_deviation(&s, dt));
+}
+
+fn integral_dynamic_deviation(
+    scenario: &Scenario,
+    dt: f64,
+    estimator: Option<EstimatorKind>,
+) -> Deviation {
+    let gains = IntegralDynamicGains::from_poles(&[Pole::Real(-1.5); 5], &[Pole::Real(-1.5); 3])
+        .expect("stable poles");
+    let mut controller = IntegralDynamicFeedback::new(params(), gains);
+    if let Some(kind) = estimator {
+        controller = controller.with_estimator(Estimator::with_default_poles(kind));
+    }
+    let (rows, x0, (xi0, _)) = simulate(scenario, controller, dt);
+    let r0 = scenario.reference.sample(scenario.t0).expect("t0");
+    let jet = dynamic_initial_jet(&x0, &xi0, &r0);
+    let twist0 = twist_initial(&x0, &r0);
+    let mut dev = Deviation {
+        position: 0.0,
+        twist: 0.0,
+    };
+    for row in &rows {
+        let t = row.t - scenario.t0;
+        let d =
+            Vector3::from_fn(|i, _| designed_error(gains.position()[i].coefficients(), &jet[i], t));
+        dev.position = dev.position.max((row.position_error_world - d).amax());
+        let delta = designed_error(gains.twist().coefficients(), &twist0, t);
+        dev.twist = dev.twist.max((row.twist_angle - delta).abs());
+    }
+    dev
+}
+
+fn integral_quasi_static_deviation(
+    scenario: &Scenario,
+    dt: f64,
+    estimator: Option<EstimatorKind>,
+) -> Deviation {
+    let gains = IntegralQuasiStaticGains::from_poles(
+        &[Pole::Real(-1.5); 3],
+        &[Pole::Real(-1.5); 5],
+        &[Pole::Real(-1.5); 3],
+    )
+    .expect("stable poles");
+    let mut controller = IntegralQuasiStaticFeedback::new(params(), gains);
+    if let Some(kind) = estimator {
+        controller = controller.with_estimator(Estimator::with_default_poles(kind));
+    }
+    let (rows, x0, _) = simulate(scenario, controller, dt);
+    let r0 = scenario.reference.sample(scenario.t0).expect("t0");
+    let twist0 = twist_initial(&x0, &r0);
+    let lateral = gains.lateral();
+    let mut dev = Deviation {
+        position: 0.0,
+        twist: 0.0,
+    };
+    for row in &rows {
+        let t = row.t - scenario.t0;
+        let dbar = designed_quasi_static_integral_error(
+            gains.along().coefficients(),
+            [lateral[0].coefficients(), lateral[1].coefficients()],
+            &x0,
+            &r0,
+            t,
+        );
+        dev.position = dev
+            .position
+            .max((row.position_error_reference - dbar).amax());
+        let delta = designed_error(gains.twist().coefficients(), &twist0, t);
+        dev.twist = dev.twist.max((row.twist_angle - delta).abs());
+    }
+    dev
+}
+
+#[test]
+fn integral_dynamic_feedback_error_is_the_designed_5th_order_ode_on_the_paper_scenario() {
+    let s = paper_scenario();
+    check("integral dynamic/paper", |dt| {
+        integral_dynamic_deviation(&s, dt, None)
+    });
+}
+
+#[test]
+fn integral_dynamic_feedback_with_the_estimator_is_exact_on_the_paper_scenario() {
+    let s = paper_scenario();
+    check("integral+estimator dynamic/paper", |dt| {
+        integral_dynamic_deviation(&s, dt, Some(EstimatorKind::Both))
+    });
+}
+
+#[test]
+fn integral_dynamic_feedback_error_is_the_designed_5th_order_ode_on_the_loop() {
+    let s = moderate_loop();
+    check("integral dynamic/loop", |dt| {
+        integral_dynamic_deviation(&s, dt, None)
+    });
+}
+
+#[test]
+fn integral_dynamic_feedback_with_the_estimator_is_exact_on_the_loop() {
+    let s = moderate_loop();
+    check("integral+estimator dynamic/loop", |dt| {
+        integral_dynamic_deviation(&s, dt, Some(EstimatorKind::Both))
+    });
+}
+
+#[test]
+fn integral_quasi_static_feedback_error_is_the_designed_ode_on_the_paper_scenario() {
+    let s = paper_scenario();
+    check("integral quasi-static/paper", |dt| {
+        integral_quasi_static_deviation(&s, dt, None)
+    });
+}
+
+#[test]
+fn integral_quasi_static_feedback_with_the_estimator_is_exact_on_the_paper_scenario() {
+    let s = paper_scenario();
+    check("integral+estimator quasi-static/paper", |dt| {
+        integral_quasi_static_deviation(&s, dt, Some(EstimatorKind::Both))
+    });
+}
+
+#[test]
+fn integral_quasi_static_feedback_error_is_the_designed_ode_on_the_loop() {
+    let s = moderate_loop();
+    check("integral quasi-static/loop", |dt| {
+        integral_quasi_static_deviation(&s, dt, None)
+    });
+}
+
+#[test]
+fn integral_quasi_static_feedback_with_the_estimator_is_exact_on_the_loop() {
+    let s = moderate_loop();
+    check("integral+estimator quasi-static/loop", |dt| {
+        integral_quasi_static_deviation(&s, dt, Some(EstimatorKind::Both))
+    });
 }

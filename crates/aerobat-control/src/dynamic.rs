@@ -155,6 +155,150 @@ impl DynamicFeedback {
     }
 }
 
+/// What the integral and estimating variant ([`crate::IntegralDynamicFeedback`]) changes in
+/// the dynamic feedback's steps 1–3: the thrust scale k̂ and the additive acceleration â of the
+/// model r̈ = g + â + k̂ R e₃ ξ₁, the gains on (d, ḋ, d̈, d⁽³⁾) and the integral terms of the
+/// commanded d⁽⁴⁾ and δ̈. The plain law's [`Nominal`] has `AUGMENTED = false`, and then
+/// [`DynamicFeedback::solve`] is the plain law, operation for operation.
+pub(crate) trait DynamicTerms {
+    /// `false` only for the plain law: k̂ = 1, â = 0 and no integral are not even computed.
+    const AUGMENTED: bool;
+    /// k̂ (1 for the plain law).
+    fn thrust_scale(&self) -> f64;
+    /// g + â, world coordinates, m/s².
+    fn gravity_world(&self, r: &ReferenceSample) -> Vector3<f64>;
+    /// Λ₀…Λ₃'s diagonals.
+    fn lambda(&self) -> &[Vector3<f64>; 4];
+    /// The integral term −Λ₋₁q of the commanded d⁽⁴⁾ (zero for the plain law).
+    fn position_integral_term(&self) -> Vector3<f64>;
+    /// The commanded δ̈ from δ and δ̇ (with its integral term).
+    fn twist_command(&self, delta: f64, rate: f64) -> f64;
+}
+
+/// The plain law's terms.
+pub(crate) struct Nominal<'a>(pub &'a DynamicFeedback);
+
+impl DynamicTerms for Nominal<'_> {
+    const AUGMENTED: bool = false;
+    #[inline(always)]
+    fn thrust_scale(&self) -> f64 {
+        1.0
+    }
+    #[inline(always)]
+    fn gravity_world(&self, r: &ReferenceSample) -> Vector3<f64> {
+        r.gravity_world
+    }
+    #[inline(always)]
+    fn lambda(&self) -> &[Vector3<f64>; 4] {
+        &self.0.lambda
+    }
+    #[inline(always)]
+    fn position_integral_term(&self) -> Vector3<f64> {
+        Vector3::zeros()
+    }
+    #[inline(always)]
+    fn twist_command(&self, delta: f64, rate: f64) -> f64 {
+        self.0.gains.twist().command(&[delta, rate])
+    }
+}
+
+/// One solve of the dynamic feedback: the wrench, ξ̇₂, and what the integral variant integrates.
+pub(crate) struct DynamicSolution {
+    pub wrench: Wrench,
+    /// ξ̇₂ = u, m/s⁴.
+    pub xi2_dot: f64,
+    pub diagnostics: Diagnostics,
+    /// d = r − r_R, world, m.
+    pub position_error_world: Vector3<f64>,
+    /// The body thrust axis R e₃ in world coordinates.
+    pub thrust_axis_world: Vector3<f64>,
+}
+
+impl DynamicFeedback {
+    /// Steps 1–4 of the law with the model and gains of `terms` (input already checked finite).
+    /// With k̂ ≠ 1 the law works with the estimated specific thrust σ = k̂ξ: d̈ = g + â + R e₃σ₁ −
+    /// r̈_R, d⁽³⁾ = R(ω × e₃)σ₁ + R e₃σ₂ − r_R⁽³⁾, the inversion of r⁽⁴⁾ in σ, and ξ̇₂ = σ̇₂/k̂
+    /// (equivalently: the law's model mass is m/k̂).
+    #[inline(always)]
+    pub(crate) fn solve<T: DynamicTerms>(
+        &self,
+        x: &RigidBodyState,
+        z: &Vector2<f64>,
+        r: &ReferenceSample,
+        terms: &T,
+    ) -> Result<DynamicSolution, ControlError> {
+        let attitude = AttitudeError::new(x, r, self.thresholds.antipodal())?;
+        let xi1 = z.x;
+        if !(xi1.abs() > self.thresholds.free_fall()) {
+            return Err(ControlError::Singular {
+                singularity: Singularity::FreeFall,
+                margin: xi1,
+            });
+        }
+        let k = terms.thrust_scale();
+        let sigma = if T::AUGMENTED { *z * k } else { *z };
+        let (s1, s2) = (sigma.x, sigma.y);
+        let rd = &r.position_derivatives;
+        let rot = x.world_from_body.matrix();
+        let w = &x.omega_body;
+        let thrust_axis = rot.column(2).into_owned();
+        // ω × e₃ = (ωʸ, −ωˣ, 0)
+        let w_e3 = Vector3::new(w.y, -w.x, 0.0);
+        let d0 = x.position_world - rd[0];
+        let d1 = x.velocity_world - rd[1];
+        // (20a), (20b)
+        let d2 = terms.gravity_world(r) + thrust_axis * s1 - rd[2];
+        let d3 = rot * (w_e3 * s1) + thrust_axis * s2 - rd[3];
+        // (19)
+        let lambda = terms.lambda();
+        let mut d4 = -(lambda[3].component_mul(&d3)
+            + lambda[2].component_mul(&d2)
+            + lambda[1].component_mul(&d1)
+            + lambda[0].component_mul(&d0));
+        if T::AUGMENTED {
+            d4 += terms.position_integral_term();
+        }
+        let snap = rd[4] + d4;
+        let tt = attitude.tilt_twist();
+        // (17)
+        let delta = tt.twist();
+        let delta_ddot = terms.twist_command(delta, attitude.twist_rate());
+        let inv = invert(x, &attitude, &sigma, &snap, delta_ddot);
+        let wrench = Wrench::new(
+            self.params.mass() * xi1,
+            torque_for(&self.params, w, &inv.angular_acceleration_body),
+        );
+        if !wrench.is_finite() {
+            return Err(ControlError::NonFinite { what: "wrench" });
+        }
+        let xi2_dot = if T::AUGMENTED {
+            inv.xi2_dot / k
+        } else {
+            inv.xi2_dot
+        };
+        if !xi2_dot.is_finite() {
+            return Err(ControlError::NonFinite {
+                what: "controller state derivative",
+            });
+        }
+        let diagnostics = Diagnostics {
+            tilt_angle: attitude.tilt_angle(),
+            twist_angle: delta,
+            thrust_axis_alignment: attitude.thrust_axis_alignment(),
+            free_fall_margin: xi1,
+            singularity_margin: tt.margin(),
+            position_error_reference: r.world_from_reference.inverse() * d0,
+        };
+        Ok(DynamicSolution {
+            wrench,
+            xi2_dot,
+            diagnostics,
+            position_error_world: d0,
+            thrust_axis_world: thrust_axis,
+        })
+    }
+}
+
 impl Controller for DynamicFeedback {
     type State = Vector2<f64>;
 
@@ -179,61 +323,11 @@ impl Controller for DynamicFeedback {
         r: &ReferenceSample,
     ) -> Result<ControlOutput<Vector2<f64>>, ControlError> {
         check_finite(x, z.as_slice(), r)?;
-        let attitude = AttitudeError::new(x, r, self.thresholds.antipodal())?;
-        let (xi1, xi2) = (z.x, z.y);
-        if !(xi1.abs() > self.thresholds.free_fall()) {
-            return Err(ControlError::Singular {
-                singularity: Singularity::FreeFall,
-                margin: xi1,
-            });
-        }
-        let rd = &r.position_derivatives;
-        let rot = x.world_from_body.matrix();
-        let w = &x.omega_body;
-        let thrust_axis = rot.column(2).into_owned();
-        // ω × e₃ = (ωʸ, −ωˣ, 0)
-        let w_e3 = Vector3::new(w.y, -w.x, 0.0);
-        let d0 = x.position_world - rd[0];
-        let d1 = x.velocity_world - rd[1];
-        // (20a), (20b)
-        let d2 = r.gravity_world + thrust_axis * xi1 - rd[2];
-        let d3 = rot * (w_e3 * xi1) + thrust_axis * xi2 - rd[3];
-        // (19)
-        let d4 = -(self.lambda[3].component_mul(&d3)
-            + self.lambda[2].component_mul(&d2)
-            + self.lambda[1].component_mul(&d1)
-            + self.lambda[0].component_mul(&d0));
-        let snap = rd[4] + d4;
-        let tt = attitude.tilt_twist();
-        // (17)
-        let delta = tt.twist();
-        let delta_ddot = self.gains.twist().command(&[delta, attitude.twist_rate()]);
-        let inv = invert(x, &attitude, z, &snap, delta_ddot);
-        let wrench = Wrench::new(
-            self.params.mass() * xi1,
-            torque_for(&self.params, w, &inv.angular_acceleration_body),
-        );
-        if !wrench.is_finite() {
-            return Err(ControlError::NonFinite { what: "wrench" });
-        }
-        let state_derivative = Vector2::new(xi2, inv.xi2_dot);
-        if !inv.xi2_dot.is_finite() {
-            return Err(ControlError::NonFinite {
-                what: "controller state derivative",
-            });
-        }
-        let diagnostics = Diagnostics {
-            tilt_angle: attitude.tilt_angle(),
-            twist_angle: delta,
-            thrust_axis_alignment: attitude.thrust_axis_alignment(),
-            free_fall_margin: xi1,
-            singularity_margin: tt.margin(),
-            position_error_reference: r.world_from_reference.inverse() * d0,
-        };
+        let s = self.solve(x, z, r, &Nominal(self))?;
         Ok(ControlOutput {
-            wrench,
-            state_derivative,
-            diagnostics,
+            wrench: s.wrench,
+            state_derivative: Vector2::new(z.y, s.xi2_dot),
+            diagnostics: s.diagnostics,
         })
     }
 

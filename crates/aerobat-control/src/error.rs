@@ -35,6 +35,31 @@ pub enum ControlDesignError {
         /// How many poles were given.
         got: usize,
     },
+    /// The poles given match neither the plain order of the subsystem nor the order with the
+    /// integral of the error (one more).
+    #[error(
+        "{subsystem} takes {plain} poles, or {integral} to add the integral of the error, got {got} (a conjugate pair counts as two)"
+    )]
+    WrongPoleCountOrIntegral {
+        /// The subsystem the poles were meant for.
+        subsystem: &'static str,
+        /// The plain order.
+        plain: usize,
+        /// The order with the integral.
+        integral: usize,
+        /// How many poles were given.
+        got: usize,
+    },
+    /// A limit of the anti-windup or the estimator is NaN, infinite, or out of its range.
+    #[error("{name} must be {requirement}, got {value}")]
+    InvalidLimit {
+        /// The limit.
+        name: &'static str,
+        /// What it must be.
+        requirement: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// The characteristic polynomial of finite poles overflowed.
     #[error("the gains of poles this large are not finite (coefficient {index} = {value})")]
     NonFiniteGain {

@@ -196,6 +196,16 @@ impl<const N: usize> ScalarGains<N> {
         Self::design("error dynamics", &[Pole::Real(pole); N])
     }
 
+    /// Gains with these coefficients and no poles recorded (a part of a larger design, e.g. the
+    /// proportional and derivative gains of a PID from 3 poles).
+    pub(crate) fn from_coefficients_unchecked(coefficients: [f64; N]) -> Self {
+        Self {
+            coefficients,
+            poles: [Pole::Real(0.0); N],
+            pole_count: 0,
+        }
+    }
+
     pub(crate) fn design(
         subsystem: &'static str,
         poles: &[Pole],

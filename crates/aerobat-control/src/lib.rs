@@ -20,6 +20,7 @@ pub mod baselines;
 mod dynamic;
 mod error;
 mod gains;
+mod integral;
 mod inversion;
 mod quasi_static;
 mod thresholds;
@@ -27,12 +28,17 @@ mod thresholds;
 pub use baselines::{
     BaselineThresholds, DEFAULT_ATTITUDE_POLE, DEFAULT_GIMBAL_LOCK_THRESHOLD,
     DEFAULT_HEADING_THRESHOLD, DEFAULT_HORIZONTAL_THRESHOLD, EulerCascade, EulerFeedforward,
-    EulerGains, InertialQuasiStatic, LeeAttitude, LeeController, LeeDesired, LeeGains,
+    EulerGains, InertialQuasiStatic, IntegralLee, LeeAttitude, LeeController, LeeDesired, LeeGains,
 };
 pub use dynamic::{DynamicFeedback, InitialThrust};
 pub use error::ControlDesignError;
 pub use gains::{
     DEFAULT_POLE, DynamicGains, Pole, QuasiStaticGains, ScalarGains, characteristic_polynomial,
+};
+pub use integral::{
+    AntiWindup, DEFAULT_ESTIMATOR_POLE, Estimator, EstimatorKind, IntegralDynamicFeedback,
+    IntegralDynamicGains, IntegralGains, IntegralQuasiStaticFeedback, IntegralQuasiStaticGains,
+    IntegralState,
 };
 pub use inversion::{AttitudeError, Inversion, invert, torque_for};
 pub use quasi_static::QuasiStaticFeedback;

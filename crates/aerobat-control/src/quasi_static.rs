@@ -137,8 +137,10 @@ pub(crate) struct ErrorFrame<'a> {
 pub(crate) struct QuasiStaticSolution {
     /// The commanded thrust and torque.
     pub wrench: Wrench,
-    /// ξ₁ = f/m, m/s².
+    /// ξ₁ = f/m, m/s² (m the model mass).
     pub xi1: f64,
+    /// The body thrust axis R e₃, world coordinates.
+    pub thrust_axis_world: Vector3<f64>,
     /// The z component of the body thrust axis in frame coordinates.
     pub thrust_axis_z: f64,
     /// The position error in frame coordinates, m.
@@ -149,14 +151,18 @@ pub(crate) struct QuasiStaticSolution {
 
 impl QuasiStaticFeedback {
     /// Steps 1–5 of the law with the error dynamics written in `frame` (the input is already
-    /// checked finite and `attitude` is D = R_Rᵀ R, used by the torsion feedback).
+    /// checked finite and `attitude` is D = R_Rᵀ R, used by the torsion feedback), with the model
+    /// and gains of `terms`. With k̂ ≠ 1 the force balance is solved for the estimated specific
+    /// thrust σ = k̂ξ (R_Rᵀ(r̈_R − g − â) + R_Rᵀd̈ = D e₃σ₁ and its derivative), the inversion is
+    /// in σ, and the thrust is f = mσ₁/k̂.
     #[inline(always)]
-    pub(crate) fn solve_in_frame(
+    pub(crate) fn solve_in_frame<T: QuasiStaticTerms>(
         &self,
         x: &RigidBodyState,
         r: &ReferenceSample,
         attitude: &AttitudeError,
         frame: &ErrorFrame<'_>,
+        terms: &T,
     ) -> Result<QuasiStaticSolution, ControlError> {
         let tt = attitude.tilt_twist();
         let d_z = frame.thrust_axis;
@@ -170,18 +176,22 @@ impl QuasiStaticFeedback {
         let rd = &r.position_derivatives;
         let omega = frame.omega;
         let reference_from_world = frame.frame_from_world;
-        let along = self.gains.along();
-        let lz = along.coefficients();
+        let lz = terms.along_feedback();
         let mut jet = [Vector3::zeros(); 5];
         // 1. d̄, d̄̇ from the state.
         jet[0] = reference_from_world * (x.position_world - rd[0]);
         let velocity_error = reference_from_world * (x.velocity_world - rd[1]);
         jet[1] = velocity_error - omega[0].cross(&jet[0]);
         // 2. (21a) and the force balance: R_Rᵀ(r̈_R − g) + d̄̈ + K₂ = D_z ξ₁.
-        let dz2 = along.command(&[jet[0].z, jet[1].z]);
-        let a2 = reference_from_world * (rd[2] - r.gravity_world);
+        let dz2 = terms.along_command(jet[0].z, jet[1].z);
+        let a2 = reference_from_world * (rd[2] - terms.gravity_world(r));
         let (mut transport, k2) = Transport::start(omega, &jet[0], &jet[1], &velocity_error);
-        let xi1 = (a2.z + dz2 + k2.z) * inv_dzz;
+        let sigma1 = (a2.z + dz2 + k2.z) * inv_dzz;
+        let xi1 = if T::AUGMENTED {
+            sigma1 / terms.thrust_scale()
+        } else {
+            sigma1
+        };
         if !xi1.is_finite() {
             return Err(ControlError::NonFinite {
                 what: "specific thrust",
@@ -193,32 +203,49 @@ impl QuasiStaticFeedback {
                 margin: xi1,
             });
         }
-        jet[2] = Vector3::new(d_z.x * xi1 - a2.x - k2.x, d_z.y * xi1 - a2.y - k2.y, dz2);
+        jet[2] = Vector3::new(
+            d_z.x * sigma1 - a2.x - k2.x,
+            d_z.y * sigma1 - a2.y - k2.y,
+            dz2,
+        );
         // 3. Its derivative: R_Rᵀr_R⁽³⁾ + d̄⁽³⁾ + K₃ = D(ω × e₃)ξ₁ + D_z ξ₂.
         let w = &x.omega_body;
         let u = frame.frame_from_body * Vector3::new(w.y, -w.x, 0.0);
-        let dz3 = -(lz[1] * jet[2].z + lz[0] * jet[1].z);
+        let mut dz3 = -(lz[1] * jet[2].z + lz[0] * jet[1].z);
+        if T::AUGMENTED {
+            dz3 -= terms.along_integral() * jet[0].z;
+        }
         let k3 = transport.second(&jet[2]);
         let a3 = reference_from_world * rd[3];
-        let xi2 = (a3.z + dz3 + k3.z - u.z * xi1) * inv_dzz;
+        let sigma2 = (a3.z + dz3 + k3.z - u.z * sigma1) * inv_dzz;
         jet[3] = Vector3::new(
-            u.x * xi1 + d_z.x * xi2 - a3.x - k3.x,
-            u.y * xi1 + d_z.y * xi2 - a3.y - k3.y,
+            u.x * sigma1 + d_z.x * sigma2 - a3.x - k3.x,
+            u.y * sigma1 + d_z.y * sigma2 - a3.y - k3.y,
             dz3,
         );
         // 4. (21b) laterally, (21a) differentiated twice along ē_z.
-        let l = &self.lambda_lateral;
+        let l = terms.lateral();
         let lateral = |i: usize| Vector2::new(jet[i].x, jet[i].y);
-        let d4_lateral = -(l[3].component_mul(&lateral(3))
+        let mut d4_lateral = -(l[3].component_mul(&lateral(3))
             + l[2].component_mul(&lateral(2))
             + l[1].component_mul(&lateral(1))
             + l[0].component_mul(&lateral(0)));
-        let dz4 = -(lz[1] * jet[3].z + lz[0] * jet[2].z);
+        let mut dz4 = -(lz[1] * jet[3].z + lz[0] * jet[2].z);
+        if T::AUGMENTED {
+            d4_lateral += terms.lateral_integral_term();
+            dz4 -= terms.along_integral() * jet[1].z;
+        }
         jet[4] = Vector3::new(d4_lateral.x, d4_lateral.y, dz4);
         let snap = rd[4] + frame.world_from_frame * transport.fourth(&jet[3], &jet[4]);
         let delta = tt.twist();
-        let delta_ddot = self.gains.twist().command(&[delta, attitude.twist_rate()]);
-        let inv = invert(x, attitude, &Vector2::new(xi1, xi2), &snap, delta_ddot);
+        let delta_ddot = terms.twist_command(delta, attitude.twist_rate());
+        let inv = invert(
+            x,
+            attitude,
+            &Vector2::new(sigma1, sigma2),
+            &snap,
+            delta_ddot,
+        );
         // 5.
         let wrench = Wrench::new(
             self.params.mass() * xi1,
@@ -230,10 +257,75 @@ impl QuasiStaticFeedback {
         Ok(QuasiStaticSolution {
             wrench,
             xi1,
+            thrust_axis_world: x.world_from_body.matrix().column(2).into_owned(),
             thrust_axis_z: d_z.z,
             position_error_frame: jet[0],
             twist: delta,
         })
+    }
+}
+
+/// What the integral and estimating variant ([`crate::IntegralQuasiStaticFeedback`]) changes in
+/// the quasi-static solve: the thrust scale k̂ and additive acceleration â of the model, the
+/// gains and the integral terms. The plain law's [`Nominal`] has `AUGMENTED = false`, and then
+/// the solve is the plain law, operation for operation.
+pub(crate) trait QuasiStaticTerms {
+    /// `false` only for the plain law.
+    const AUGMENTED: bool;
+    /// k̂.
+    fn thrust_scale(&self) -> f64;
+    /// g + â, world coordinates, m/s².
+    fn gravity_world(&self, r: &ReferenceSample) -> Vector3<f64>;
+    /// The gains on (d̄ᶻ, d̄̇ᶻ) of (21a).
+    fn along_feedback(&self) -> [f64; 2];
+    /// The commanded d̄̈ᶻ from d̄ᶻ, d̄̇ᶻ (with the integral term).
+    fn along_command(&self, d: f64, rate: f64) -> f64;
+    /// λ₋₁ of (21a) (used only when `AUGMENTED`).
+    fn along_integral(&self) -> f64;
+    /// Λ̄_{o,0…3}'s diagonals (x, y).
+    fn lateral(&self) -> &[Vector2<f64>; 4];
+    /// The integral term −Λ̄₋₁q̄ˣʸ of the commanded d̄⁽⁴⁾ˣʸ.
+    fn lateral_integral_term(&self) -> Vector2<f64>;
+    /// The commanded δ̈ from δ and δ̇.
+    fn twist_command(&self, delta: f64, rate: f64) -> f64;
+}
+
+/// The plain law's terms.
+pub(crate) struct Nominal<'a>(pub &'a QuasiStaticFeedback);
+
+impl QuasiStaticTerms for Nominal<'_> {
+    const AUGMENTED: bool = false;
+    #[inline(always)]
+    fn thrust_scale(&self) -> f64 {
+        1.0
+    }
+    #[inline(always)]
+    fn gravity_world(&self, r: &ReferenceSample) -> Vector3<f64> {
+        r.gravity_world
+    }
+    #[inline(always)]
+    fn along_feedback(&self) -> [f64; 2] {
+        *self.0.gains.along().coefficients()
+    }
+    #[inline(always)]
+    fn along_command(&self, d: f64, rate: f64) -> f64 {
+        self.0.gains.along().command(&[d, rate])
+    }
+    #[inline(always)]
+    fn along_integral(&self) -> f64 {
+        0.0
+    }
+    #[inline(always)]
+    fn lateral(&self) -> &[Vector2<f64>; 4] {
+        &self.0.lambda_lateral
+    }
+    #[inline(always)]
+    fn lateral_integral_term(&self) -> Vector2<f64> {
+        Vector2::zeros()
+    }
+    #[inline(always)]
+    fn twist_command(&self, delta: f64, rate: f64) -> f64 {
+        self.0.gains.twist().command(&[delta, rate])
     }
 }
 
@@ -276,7 +368,7 @@ impl Controller for QuasiStaticFeedback {
             thrust_axis: attitude.tilt_twist().thrust_axis(),
             thrust_solve: Singularity::OrthogonalThrust,
         };
-        let s = self.solve_in_frame(x, r, &attitude, &frame)?;
+        let s = self.solve_in_frame(x, r, &attitude, &frame, &Nominal(self))?;
         let diagnostics = Diagnostics {
             tilt_angle: attitude.tilt_angle(),
             twist_angle: s.twist,

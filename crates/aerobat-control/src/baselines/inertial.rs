@@ -12,7 +12,7 @@ use nalgebra::{Rotation3, Vector3};
 
 use crate::gains::QuasiStaticGains;
 use crate::inversion::{AttitudeError, check_finite};
-use crate::quasi_static::{ErrorFrame, QuasiStaticFeedback};
+use crate::quasi_static::{ErrorFrame, Nominal, QuasiStaticFeedback};
 use crate::thresholds::{DEFAULT_ANTIPODAL_THRESHOLD, DEFAULT_FREE_FALL_THRESHOLD, Thresholds};
 
 /// Default threshold of [`InertialQuasiStatic`] on |R_zᶻ|: 1e-2, the body thrust axis within
@@ -175,7 +175,9 @@ impl Controller for InertialQuasiStatic {
             thrust_axis: x.thrust_axis_world(),
             thrust_solve: Singularity::HorizontalThrust,
         };
-        let s = self.law.solve_in_frame(x, r, &attitude, &frame)?;
+        let s = self
+            .law
+            .solve_in_frame(x, r, &attitude, &frame, &Nominal(&self.law))?;
         let diagnostics = Diagnostics {
             tilt_angle: attitude.tilt_angle(),
             twist_angle: s.twist,

@@ -13,8 +13,8 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 
 use super::{
     BaselineThresholds, attitude_diagnostics, cross, default_attitude_gains,
-    default_translational_gains, desired_force, desired_force_jet, diagnostics_finite, normalized,
-    reference_heading,
+    default_translational_gains, desired_force, desired_force_jet_with_integral,
+    diagnostics_finite, normalized, reference_heading,
 };
 use crate::error::ControlDesignError;
 use crate::gains::{Pole, ScalarGains};
@@ -266,20 +266,24 @@ impl LeeController {
         r: &ReferenceSample,
     ) -> Result<LeeDesired, ControlError> {
         check_finite(x, &[], r)?;
-        self.desired_unchecked(x, r)
+        self.desired_unchecked(x, r, None)
     }
 
     fn desired_unchecked(
         &self,
         x: &RigidBodyState,
         r: &ReferenceSample,
+        integral: Option<(f64, &Vector3<f64>)>,
     ) -> Result<LeeDesired, ControlError> {
         let non_finite = ControlError::NonFinite {
             what: "desired force",
         };
         match self.attitude {
             LeeAttitude::FullReference => {
-                let force = desired_force(self.gains.position(), x, r);
+                let mut force = desired_force(self.gains.position(), x, r);
+                if let Some((ki, q)) = integral {
+                    force -= q * ki;
+                }
                 if !force.iter().all(|v| v.is_finite()) {
                     return Err(non_finite);
                 }
@@ -292,7 +296,7 @@ impl LeeController {
                 })
             }
             LeeAttitude::Reference => {
-                let jet = desired_force_jet(self.gains.position(), x, r);
+                let jet = desired_force_jet_with_integral(self.gains.position(), integral, x, r);
                 let norm = jet[0].norm();
                 if !norm.is_finite() {
                     return Err(non_finite);
@@ -339,25 +343,16 @@ impl LeeController {
     }
 }
 
-impl Controller for LeeController {
-    type State = ();
-
-    /// r_R⁽⁴⁾ (the force jet) and ω̄_R, ω̄̇_R (the heading jet): [`ReferenceOrder::Snap`].
-    fn reference_order(&self) -> ReferenceOrder {
-        ReferenceOrder::Snap
-    }
-
-    fn initial_state(&self, _t: f64, _x: &RigidBodyState, _r: &ReferenceSample) {}
-
-    fn evaluate(
+impl LeeController {
+    /// Steps 1–3 (input checked finite), with the integral term `integral` = (k_i, q) when
+    /// given.
+    fn solve(
         &self,
-        _t: f64,
         x: &RigidBodyState,
-        _z: &(),
         r: &ReferenceSample,
-    ) -> Result<ControlOutput<()>, ControlError> {
-        check_finite(x, &[], r)?;
-        let desired = self.desired_unchecked(x, r)?;
+        integral: Option<(f64, &Vector3<f64>)>,
+    ) -> Result<(Wrench, Diagnostics), ControlError> {
+        let desired = self.desired_unchecked(x, r, integral)?;
         let rot = &x.world_from_body;
         let w = &x.omega_body;
         let body_from_desired = rot.inverse() * desired.world_from_desired;
@@ -387,9 +382,170 @@ impl Controller for LeeController {
         if !(wrench.is_finite() && diagnostics_finite(&diagnostics)) {
             return Err(ControlError::NonFinite { what: "wrench" });
         }
+        Ok((wrench, diagnostics))
+    }
+}
+
+impl Controller for LeeController {
+    type State = ();
+
+    /// r_R⁽⁴⁾ (the force jet) and ω̄_R, ω̄̇_R (the heading jet): [`ReferenceOrder::Snap`].
+    fn reference_order(&self) -> ReferenceOrder {
+        ReferenceOrder::Snap
+    }
+
+    fn initial_state(&self, _t: f64, _x: &RigidBodyState, _r: &ReferenceSample) {}
+
+    fn evaluate(
+        &self,
+        _t: f64,
+        x: &RigidBodyState,
+        _z: &(),
+        r: &ReferenceSample,
+    ) -> Result<ControlOutput<()>, ControlError> {
+        check_finite(x, &[], r)?;
+        let (wrench, diagnostics) = self.solve(x, r, None)?;
         Ok(ControlOutput {
             wrench,
             state_derivative: (),
+            diagnostics,
+        })
+    }
+}
+
+/// Lee's controller with the integral term of Goodarzi, Lee & Lee (2015, "Geometric nonlinear
+/// PID control of a quadrotor UAV on SE(3)") on the translation: q = ∫e_x is the controller
+/// state and F_d = m(r̈_R − g − k_i q − k_x e_x − k_v e_v), so near hover
+/// e⃛ + k_v ë + k_x ė + k_i e = 0 — the characteristic polynomial of 3 `translation` poles
+/// (with 2 poles it is the plain law with a frozen q = 0). The attitude loop and the exact
+/// ω_d, ω̇_d are [`LeeController`]'s, with the integral term in the force jet
+/// (Ḟ_d gains −m k_i e_x, F̈_d gains −m k_i e_v). q stays within the [`crate::AntiWindup`]
+/// bound a/k_i (the integral cancels at most an acceleration bias a) and is frozen while the
+/// commanded thrust is outside its thrust range.
+///
+/// # Example
+/// ```
+/// use aerobat_control::{IntegralGains, IntegralLee, LeeGains, Pole};
+/// use aerobat_core::{Controller, ReferenceSample, RigidBodyParams, RigidBodyState, standard_gravity};
+/// use approx::assert_relative_eq;
+/// use nalgebra::Vector3;
+/// let params = RigidBodyParams::diagonal(0.8, [0.005, 0.005, 0.009])?;
+/// let translation = IntegralGains::from_poles(&[Pole::Real(-1.5); 3])?;
+/// let law = IntegralLee::new(params, translation, *LeeGains::default().attitude());
+/// let r = ReferenceSample::hover(0.0, Vector3::zeros(), 0.0, standard_gravity());
+/// let x = RigidBodyState::at_rest(Vector3::new(0.0, 0.0, -0.1));
+/// let out = law.evaluate(0.0, &x, &Vector3::new(0.0, 0.0, -0.2), &r)?;
+/// // (s + 1.5)³: k_i = 3.375, k_x = 6.75: 0.8·(9.81 + 6.75·0.1 + 3.375·0.2)
+/// assert_relative_eq!(out.wrench.thrust, 0.8 * (9.81 + 0.675 + 0.675), epsilon = 1e-12);
+/// assert_relative_eq!(out.state_derivative.z, -0.1); // q̇ = e_x
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IntegralLee {
+    law: LeeController,
+    translation: crate::IntegralGains<2, 3>,
+    anti_windup: crate::AntiWindup,
+    bound: f64,
+}
+
+impl IntegralLee {
+    /// Lee's controller for the model `params` with 2 or 3 `translation` poles' gains and the
+    /// attitude gains [k_R, k_ω], [`LeeAttitude::Reference`], default thresholds and
+    /// [`crate::AntiWindup`].
+    #[must_use]
+    pub fn new(
+        params: RigidBodyParams,
+        translation: crate::IntegralGains<2, 3>,
+        attitude: ScalarGains<2>,
+    ) -> Self {
+        let position = match translation {
+            crate::IntegralGains::Plain(g) => g,
+            crate::IntegralGains::Integral(_) => {
+                let [kx, kv] = translation.feedback();
+                ScalarGains::from_coefficients_unchecked([kx, kv])
+            }
+        };
+        let anti_windup = crate::AntiWindup::default();
+        Self {
+            law: LeeController::new(params, LeeGains::new(position, attitude)),
+            translation,
+            anti_windup,
+            bound: Self::bound_for(&translation, &anti_windup),
+        }
+    }
+
+    fn bound_for(translation: &crate::IntegralGains<2, 3>, a: &crate::AntiWindup) -> f64 {
+        if translation.has_integral() {
+            translation.integral_bound(a.acceleration())
+        } else {
+            0.0
+        }
+    }
+
+    /// The same law with another source of the desired attitude.
+    #[must_use]
+    pub fn with_attitude(mut self, attitude: LeeAttitude) -> Self {
+        self.law = self.law.with_attitude(attitude);
+        self
+    }
+
+    /// The same law with other anti-windup limits (its acceleration and thrust range apply).
+    #[must_use]
+    pub fn with_anti_windup(mut self, anti_windup: crate::AntiWindup) -> Self {
+        self.anti_windup = anti_windup;
+        self.bound = Self::bound_for(&self.translation, &anti_windup);
+        self
+    }
+
+    /// The translation gains (k_i, k_x, k_v lowest first when integrating).
+    #[must_use]
+    pub fn translation(&self) -> &crate::IntegralGains<2, 3> {
+        &self.translation
+    }
+
+    /// The plain law it extends (model, gains [k_x, k_v], attitude gains, thresholds).
+    #[must_use]
+    pub fn law(&self) -> &LeeController {
+        &self.law
+    }
+}
+
+impl Controller for IntegralLee {
+    type State = Vector3<f64>;
+
+    fn reference_order(&self) -> ReferenceOrder {
+        ReferenceOrder::Snap
+    }
+
+    /// q(0) = 0.
+    fn initial_state(&self, _t: f64, _x: &RigidBodyState, _r: &ReferenceSample) -> Vector3<f64> {
+        Vector3::zeros()
+    }
+
+    fn evaluate(
+        &self,
+        _t: f64,
+        x: &RigidBodyState,
+        z: &Vector3<f64>,
+        r: &ReferenceSample,
+    ) -> Result<ControlOutput<Vector3<f64>>, ControlError> {
+        check_finite(x, z.as_slice(), r)?;
+        let b = self.bound;
+        let q = z.map(|v| v.clamp(-b, b));
+        let ki = self.translation.integral();
+        let (wrench, diagnostics) = self.law.solve(x, r, Some((ki, &q)))?;
+        let e_x = x.position_world - r.position_derivatives[0];
+        let run = b > 0.0 && self.anti_windup.integrates_at(wrench.thrust);
+        let state_derivative = Vector3::from_fn(|i, _| {
+            if run {
+                crate::integral::bounded_rate(z[i], e_x[i], -b, b)
+            } else {
+                0.0
+            }
+        });
+        Ok(ControlOutput {
+            wrench,
+            state_derivative,
             diagnostics,
         })
     }

@@ -29,7 +29,7 @@ mod lee;
 
 pub use euler::{EulerCascade, EulerFeedforward, EulerGains};
 pub use inertial::{DEFAULT_HORIZONTAL_THRESHOLD, InertialQuasiStatic};
-pub use lee::{LeeAttitude, LeeController, LeeDesired, LeeGains};
+pub use lee::{IntegralLee, LeeAttitude, LeeController, LeeDesired, LeeGains};
 
 use aerobat_core::{FiniteCheck, ReferenceSample, RigidBodyState};
 use aerobat_so3::TiltTwist;
@@ -174,20 +174,42 @@ pub(crate) fn desired_force_jet(
     x: &RigidBodyState,
     r: &ReferenceSample,
 ) -> Jet {
+    desired_force_jet_with_integral(gains, None, x, r)
+}
+
+/// [`desired_force_jet`] with the integral term of Goodarzi, Lee & Lee (2015): with
+/// `integral` = (k_i, q), q = ∫e_x, A = r̈_R − g − k_i q − k_x e_x − k_v e_v, and its jet gains
+/// −k_i e_x and −k_i e_v.
+#[inline]
+pub(crate) fn desired_force_jet_with_integral(
+    gains: &ScalarGains<2>,
+    integral: Option<(f64, &Vector3<f64>)>,
+    x: &RigidBodyState,
+    r: &ReferenceSample,
+) -> Jet {
     let k = gains.coefficients();
     let rd = &r.position_derivatives;
     let e_v = x.velocity_world - rd[1];
-    let a0 = desired_force(gains, x, r);
+    let mut a0 = desired_force(gains, x, r);
+    if let Some((ki, q)) = integral {
+        a0 -= q * ki;
+    }
     let rot = x.world_from_body.matrix();
     let b3 = rot.column(2).into_owned();
     let w = &x.omega_body;
     let b3_dot = rot * Vector3::new(w.y, -w.x, 0.0);
     let thrust = a0.dot(&b3);
     let e_v_dot = r.gravity_world + b3 * thrust - rd[2];
-    let a1 = rd[3] - e_v * k[0] - e_v_dot * k[1];
+    let mut a1 = rd[3] - e_v * k[0] - e_v_dot * k[1];
+    if let Some((ki, _)) = integral {
+        a1 -= (x.position_world - rd[0]) * ki;
+    }
     let thrust_dot = a1.dot(&b3) + a0.dot(&b3_dot);
     let e_v_ddot = b3_dot * thrust + b3 * thrust_dot - rd[3];
-    let a2 = rd[4] - e_v_dot * k[0] - e_v_ddot * k[1];
+    let mut a2 = rd[4] - e_v_dot * k[0] - e_v_ddot * k[1];
+    if let Some((ki, _)) = integral {
+        a2 -= e_v * ki;
+    }
     [a0, a1, a2]
 }
 
