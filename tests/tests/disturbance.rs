@@ -355,7 +355,7 @@ fn anti_windup_keeps_the_settling_after_saturation_within_twice_the_plain_law() 
     };
     let reference_vehicle = Quadrotor::reference();
     let mixer = aerobat_plant::Mixer::new(
-        reference_vehicle.params().mixer().allocation().clone(),
+        *reference_vehicle.params().mixer().allocation(),
         aerobat_plant::RotorLimits::new(0.0, rotor_max).expect("limits"),
         *reference_vehicle.params().mixer().policy(),
     )
@@ -400,4 +400,59 @@ fn anti_windup_keeps_the_settling_after_saturation_within_twice_the_plain_law() 
     assert!(plain.is_finite() && guarded.is_finite(), "{lines:?}");
     assert!(guarded <= 2.0 * plain, "{guarded} s > 2 × {plain} s");
     assert!(unguarded <= 2.0 * plain, "{unguarded} s > 2 × {plain} s");
+}
+
+/// The `aerobat campaign paper` perturbations (vehicle mass and inertia ±10 %, the controller
+/// keeps the nominal model; extra d(0) in a 0.2 m ball, extra δ(0) within ±0.03 rad), 200 runs
+/// with seed 7, flown by the integral + thrust-scale dynamic law (5 and 3 poles at −1.5): at
+/// least 95 % of the runs end within 0.05 m, and the 90th percentile of the final error is at
+/// most 0.02 m.
+#[test]
+fn campaign_on_paper_with_integral_and_thrust_scale() {
+    use aerobat_sim::campaign::{Campaign, percentile};
+    use aerobat_sim::random::{in_ball, relative, uniform};
+    let campaign = Campaign::new(200, 7).with_threads(2);
+    let finals = campaign
+        .map(
+            |_, rng| {
+                let mass = relative(rng, 1.0, 0.1);
+                let inertia = relative(rng, 1.0, 0.1);
+                let position = in_ball(rng, 0.2);
+                let delta = uniform(rng, -0.03, 0.03);
+                let nominal = model();
+                let body = RigidBodyParams::new(nominal.mass() * mass, nominal.inertia() * inertia)
+                    .expect("scaled params");
+                let plant = Quadrotor::new(QuadrotorParams::new(
+                    body,
+                    Quadrotor::reference().params().mixer().clone(),
+                ));
+                let mut s = paper_scenario();
+                s.position_error += position;
+                s.twist += delta;
+                let (rows, status) = fly(
+                    plant,
+                    integral_dynamic(-1.5, Some(EstimatorKind::ThrustScale)),
+                    &s,
+                    1e-3,
+                );
+                match status {
+                    Ok(()) => rows
+                        .last()
+                        .map_or(f64::INFINITY, |r| r.position_error_world.norm()),
+                    Err(_) => f64::INFINITY,
+                }
+            },
+            None,
+        )
+        .expect("campaign runs");
+    let mut sorted = finals.clone();
+    sorted.sort_by(f64::total_cmp);
+    let successes = finals.iter().filter(|&&e| e < 0.05).count();
+    let p50 = percentile(&sorted, 50.0).expect("runs");
+    let p90 = percentile(&sorted, 90.0).expect("runs");
+    println!(
+        "campaign paper, integral + thrust scale: {successes}/200 within 0.05 m, final error p50 {p50:.2e} m, p90 {p90:.2e} m"
+    );
+    assert!(successes >= 190, "{successes}/200");
+    assert!(p90 <= 0.02, "p90 {p90}");
 }
