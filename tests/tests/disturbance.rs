@@ -456,3 +456,55 @@ fn campaign_on_paper_with_integral_and_thrust_scale() {
     assert!(successes >= 190, "{successes}/200");
     assert!(p90 <= 0.02, "p90 {p90}");
 }
+
+/// Which pole choices are safe with unmodelled dynamics: the loop (2 g, upside down at the top)
+/// with the mismatch of these tests, body drag and gusts, and a first-order motor lag of 30 ms
+/// or 50 ms, flown by the plain dynamic law and by the integral + thrust-scale law over a grid
+/// of position poles (all 5 and the 3 twist poles at p; the plain law 4 and 2) and estimator
+/// poles (double at e). Printed for docs/verification.md; asserts that the recommended choice
+/// (position −4, estimator −4) flies with both lags.
+#[test]
+fn pole_choices_under_motor_lag_and_drag() {
+    let s = moderate_loop();
+    let mut recommended = Vec::new();
+    for lag in [0.03, 0.05] {
+        let lagged = || {
+            aerobat_plant::LaggedQuadrotor::new(
+                vehicle(true),
+                aerobat_plant::MotorLag::new(lag).expect("lag"),
+            )
+        };
+        let show = |v: Result<f64, String>| match v {
+            Ok(d) if d < 10.0 => format!("{d:.3} m"),
+            Ok(d) => format!("diverges ({d:.1e} m)"),
+            Err(e) => e.split(':').next().unwrap_or("stops").to_string(),
+        };
+        println!("motor lag {lag} s:");
+        println!(
+            "| position poles | plain | estimator −2 | estimator −4 | estimator −8 | estimator −16 | estimator −32 |"
+        );
+        println!("|---|---|---|---|---|---|---|");
+        for p in [-2.0, -3.0, -4.0, -6.0, -8.0] {
+            let (rows, status) = fly(lagged(), plain_dynamic(p), &s, 2e-3);
+            let mut cells = vec![show(last_third(&rows, &status))];
+            for e in [-2.0, -4.0, -8.0, -16.0, -32.0] {
+                let gains =
+                    IntegralDynamicGains::from_poles(&poles(p, 5), &poles(p, 3)).expect("poles");
+                let law = IntegralDynamicFeedback::new(model(), gains).with_estimator(
+                    Estimator::new(EstimatorKind::ThrustScale, &poles(e, 2)).expect("poles"),
+                );
+                let (rows, status) = fly(lagged(), law, &s, 2e-3);
+                let v = last_third(&rows, &status);
+                if p == -4.0 && e == -4.0 {
+                    recommended.push(v.clone());
+                }
+                cells.push(show(v));
+            }
+            println!("| {p} | {} |", cells.join(" | "));
+        }
+    }
+    for v in recommended {
+        let d = v.expect("the recommended choice flies");
+        assert!(d < 0.5, "{d}");
+    }
+}
