@@ -285,3 +285,59 @@ fn no_nan_ever_leaves_an_integral_law() {
     }
     assert!(d.singular > 100 && q.singular > 100, "{d:?} {q:?}");
 }
+
+/// The simulator carries the integral law's states into every trace row and the run report, and
+/// the CSV writer appends them after the existing columns: hovering with the model 20 % light,
+/// k̂ ends at the true 1/1.2 and the trace's last thrust_scale field is the report's.
+#[test]
+fn traces_and_reports_carry_the_integral_states() {
+    use aerobat_plant::{Quadrotor, QuadrotorParams};
+    use aerobat_sim::{CsvTraceWriter, SimConfig, Simulation, trace::INTEGRAL_COLUMNS};
+    let nominal = model();
+    let heavy = RigidBodyParams::new(nominal.mass() * 1.2, *nominal.inertia()).expect("valid");
+    let plant = Quadrotor::new(QuadrotorParams::new(
+        heavy,
+        Quadrotor::reference().params().mixer().clone(),
+    ));
+    let reference = FlatReference::new(
+        aerobat_flat::Hover::new(Vector3::new(0.0, 0.0, 1.0)),
+        Heading::Fixed {
+            direction_world: Vector3::x(),
+        },
+        standard_gravity(),
+    )
+    .expect("hover");
+    let law = IntegralDynamicFeedback::new(
+        model(),
+        IntegralDynamicGains::from_poles(&[Pole::Real(-2.0); 5], &[Pole::Real(-2.0); 3])
+            .expect("poles"),
+    )
+    .with_estimator(Estimator::with_default_poles(EstimatorKind::ThrustScale));
+    let x0 = RigidBodyState::at_rest(Vector3::new(0.0, 0.0, 1.0));
+    let sim =
+        Simulation::new(plant, law, &reference, x0, SimConfig::new(2e-3, 8.0)).expect("valid");
+    let mut csv = CsvTraceWriter::with_integral_columns(Vec::new()).expect("writer");
+    let report = sim.run(&mut csv);
+    report.result.as_ref().expect("flies");
+    let last = report.final_integral.expect("an integral law reports");
+    assert!((last.thrust_scale - 1.0 / 1.2).abs() < 1e-4, "{last:?}");
+    let text = String::from_utf8(csv.into_inner().expect("flush")).expect("utf-8");
+    let header: Vec<&str> = text.lines().next().expect("header").split(',').collect();
+    assert_eq!(&header[header.len() - 8..], &INTEGRAL_COLUMNS);
+    let column = header
+        .iter()
+        .position(|&c| c == "thrust_scale")
+        .expect("column");
+    let final_field: f64 = text
+        .lines()
+        .last()
+        .expect("rows")
+        .split(',')
+        .nth(column)
+        .expect("field")
+        .parse()
+        .expect("number");
+    assert_eq!(final_field, last.thrust_scale);
+    let (rows, _) = sim.run_collect();
+    assert!(rows.iter().all(|r| r.integral.is_some()));
+}

@@ -139,8 +139,6 @@ pub(crate) struct QuasiStaticSolution {
     pub wrench: Wrench,
     /// ξ₁ = f/m, m/s² (m the model mass).
     pub xi1: f64,
-    /// The body thrust axis R e₃, world coordinates.
-    pub thrust_axis_world: Vector3<f64>,
     /// The z component of the body thrust axis in frame coordinates.
     pub thrust_axis_z: f64,
     /// The position error in frame coordinates, m.
@@ -257,7 +255,6 @@ impl QuasiStaticFeedback {
         Ok(QuasiStaticSolution {
             wrench,
             xi1,
-            thrust_axis_world: x.world_from_body.matrix().column(2).into_owned(),
             thrust_axis_z: d_z.z,
             position_error_frame: jet[0],
             twist: delta,

@@ -85,6 +85,21 @@ pub struct Diagnostics {
     pub position_error_reference: Vector3<f64>,
 }
 
+/// The integral and estimator states of a law that has them (the integral variants of the
+/// moving-frame laws), for traces and summaries; see [`Controller::integral_report`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IntegralReport {
+    /// ∫d dt (world coordinates) or ∫d̄ dt (reference coordinates, the quasi-static law), m·s;
+    /// 0 on axes without an integral.
+    pub position_integral: Vector3<f64>,
+    /// ∫δ dt, rad·s (0 without).
+    pub twist_integral: f64,
+    /// The estimated thrust scale k̂ (1 without an estimator).
+    pub thrust_scale: f64,
+    /// The estimated additive acceleration â, world coordinates, m/s² (0 without).
+    pub disturbance_world: Vector3<f64>,
+}
+
 /// One controller evaluation: the wrench command, the derivative of the controller's own state,
 /// and diagnostics.
 #[derive(Debug, Clone)]
@@ -119,6 +134,10 @@ pub trait Controller {
     fn signed_singular_set(&self) -> Option<Singularity> {
         None
     }
+    /// The integral and estimator states in `z`, for laws that have them (default `None`).
+    fn integral_report(&self, _z: &Self::State) -> Option<IntegralReport> {
+        None
+    }
     /// Evaluates the law. Must not allocate or panic; never returns NaN.
     fn evaluate(
         &self,
@@ -151,6 +170,9 @@ impl<C: Controller + ?Sized> Controller for &C {
     }
     fn signed_singular_set(&self) -> Option<Singularity> {
         (**self).signed_singular_set()
+    }
+    fn integral_report(&self, z: &Self::State) -> Option<IntegralReport> {
+        (**self).integral_report(z)
     }
     fn evaluate(
         &self,

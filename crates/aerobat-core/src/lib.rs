@@ -13,7 +13,9 @@ mod reference;
 mod rigid_body;
 mod state;
 
-pub use controller::{ControlError, ControlOutput, Controller, Diagnostics, Singularity};
+pub use controller::{
+    ControlError, ControlOutput, Controller, Diagnostics, IntegralReport, Singularity,
+};
 pub use finite::FiniteCheck;
 pub use plant::{Actuation, Plant};
 pub use reference::{Reference, ReferenceError, ReferenceOrder, ReferenceSample};

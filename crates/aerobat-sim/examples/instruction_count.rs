@@ -1,7 +1,10 @@
 //! A deterministic cost probe for the closed loop, for use under valgrind where wall-clock
 //! benchmarks are too noisy to compare two builds: `instruction_count <law> <loop> <steps>` flies
 //! the `sim` bench's scenario (reference vehicle, 1 m circle at 0.2 Hz, fixed heading, from rest)
-//! with `<law>` = `dynamic` | `quasi-static` for `<steps>` steps of 1 ms, as the bench's bare
+//! with `<law>` = `dynamic` | `quasi-static` (default gains), or their integral variants with
+//! the estimator (`dynamic-integral` | `quasi-static-integral`: every pole at −1.5 with the
+//! integral on every axis and on δ, estimator `both` at its default poles), for `<steps>` steps
+//! of 1 ms, as the bench's bare
 //! sampled-data step (`step`: reference sample, one evaluation, RKMK4), as its bare
 //! continuous-time step (`continuous`: the law at each of the four stages, two reference samples)
 //! or as a full `Simulation`, sampled-data (`flight`) or continuous-time (`continuous-flight`),
@@ -19,6 +22,10 @@
 use std::hint::black_box;
 use std::process::ExitCode;
 
+use aerobat_control::{
+    DEFAULT_POLE, Estimator, EstimatorKind, IntegralDynamicFeedback, IntegralDynamicGains,
+    IntegralQuasiStaticFeedback, IntegralQuasiStaticGains, Pole,
+};
 use aerobat_core::Controller;
 use aerobat_plant::Quadrotor;
 use aerobat_sim::{SimConfig, Simulation};
@@ -27,6 +34,23 @@ use aerobat_sim::{SimConfig, Simulation};
 mod scenario;
 
 use scenario::{ContinuousLoop, DT, SampledLoop, circle, dynamic, quasi_static, start};
+
+/// The dynamic feedback with integral action on every axis and δ and both estimates.
+fn dynamic_integral() -> IntegralDynamicFeedback {
+    let poles = [Pole::Real(DEFAULT_POLE); 5];
+    let gains = IntegralDynamicGains::from_poles(&poles, &poles[..3]).expect("stable poles");
+    IntegralDynamicFeedback::new(*Quadrotor::reference().params().rigid_body(), gains)
+        .with_estimator(Estimator::with_default_poles(EstimatorKind::Both))
+}
+
+/// The quasi-static feedback with integral action on every axis and δ and both estimates.
+fn quasi_static_integral() -> IntegralQuasiStaticFeedback {
+    let poles = [Pole::Real(DEFAULT_POLE); 5];
+    let gains = IntegralQuasiStaticGains::from_poles(&poles[..3], &poles, &poles[..3])
+        .expect("stable poles");
+    IntegralQuasiStaticFeedback::new(*Quadrotor::reference().params().rigid_body(), gains)
+        .with_estimator(Estimator::with_default_poles(EstimatorKind::Both))
+}
 
 /// Which loop to fly.
 #[derive(Clone, Copy)]
@@ -69,7 +93,7 @@ fn fly<C: Controller + Clone>(law: C, kind: Kind, steps: u32) {
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: instruction_count <dynamic|quasi-static> <step|continuous|flight|continuous-flight> <steps>";
+    let usage = "usage: instruction_count <dynamic|quasi-static|dynamic-integral|quasi-static-integral> <step|continuous|flight|continuous-flight> <steps>";
     let (Some(law), Some(kind), Some(steps)) = (args.get(1), args.get(2), args.get(3)) else {
         eprintln!("{usage}");
         return ExitCode::FAILURE;
@@ -91,6 +115,8 @@ fn main() -> ExitCode {
     match law.as_str() {
         "dynamic" => fly(dynamic(), kind, steps),
         "quasi-static" => fly(quasi_static(), kind, steps),
+        "dynamic-integral" => fly(dynamic_integral(), kind, steps),
+        "quasi-static-integral" => fly(quasi_static_integral(), kind, steps),
         other => {
             eprintln!("{usage}\nunknown law {other:?}");
             return ExitCode::FAILURE;

@@ -136,7 +136,8 @@ impl Campaign {
     /// # use nalgebra::Vector3;
     /// # fn fake(index: usize) -> RunReport {
     /// #     RunReport { result: Ok(()), t_end: 1.0, steps: 10, metrics: None,
-    /// #                 final_rigid_body: RigidBodyState::at_rest(Vector3::zeros()) }
+    /// #                 final_rigid_body: RigidBodyState::at_rest(Vector3::zeros()),
+    /// #                 final_integral: None }
     /// # }
     /// let report = Campaign::new(4, 9).run(|index, _rng| fake(index), None)?;
     /// assert_eq!(report.aggregate.runs, 4);

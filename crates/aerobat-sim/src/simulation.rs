@@ -31,8 +31,8 @@
 //! the wrench of a first controller evaluation.
 
 use aerobat_core::{
-    ControlOutput, Controller, Diagnostics, FiniteCheck, Plant, Reference, ReferenceSample,
-    RigidBodyState, Singularity, State, Tangent, Wrench,
+    ControlOutput, Controller, Diagnostics, FiniteCheck, IntegralReport, Plant, Reference,
+    ReferenceSample, RigidBodyState, Singularity, State, Tangent, Wrench,
 };
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -59,6 +59,9 @@ pub struct RunReport {
     pub metrics: Option<Metrics>,
     /// The true rigid-body state at `t_end`.
     pub final_rigid_body: RigidBodyState,
+    /// The controller's integral and estimator states at `t_end`, for laws that have them
+    /// ([`Controller::integral_report`]).
+    pub final_integral: Option<IntegralReport>,
 }
 
 impl RunReport {
@@ -288,11 +291,14 @@ struct Recorder<S> {
     last_t: Option<f64>,
     /// The true rigid-body state of the last recorded instant (the initial state before the first).
     last_rigid_body: RigidBodyState,
+    /// The controller's integral report at the last recorded instant.
+    last_integral: Option<IntegralReport>,
     steps: usize,
 }
 
 impl<S: TraceSink> Recorder<S> {
     /// Checks and records the instant `t`: its metrics always, its row when the sink keeps rows.
+    #[allow(clippy::too_many_arguments)]
     fn record<P: Plant>(
         &mut self,
         plant: &P,
@@ -301,6 +307,7 @@ impl<S: TraceSink> Recorder<S> {
         r: &ReferenceSample,
         wrench: &Wrench,
         diagnostics: &Diagnostics,
+        integral: Option<IntegralReport>,
     ) -> Result<(), SimError> {
         let rb = plant.rigid_body(x);
         let actuation = plant.actuation(t, x, wrench);
@@ -324,10 +331,12 @@ impl<S: TraceSink> Recorder<S> {
             diagnostics,
         });
         if self.sink.keeps_rows() {
-            let row = TraceRow::from_error(t, rb, r, &error, wrench, &actuation, diagnostics);
+            let mut row = TraceRow::from_error(t, rb, r, &error, wrench, &actuation, diagnostics);
+            row.integral = integral;
             self.sink.record(&row)?;
         }
         self.last_t = Some(t);
+        self.last_integral = integral;
         // Field by field: the 144-byte state in one piece is an out-of-line `memcpy` call at
         // every step (x86-64 inlines copies up to 128 bytes), the parts are a few moves each.
         let last = &mut self.last_rigid_body;
@@ -407,6 +416,7 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
             metrics: MetricsAccumulator::new(self.config.settling_threshold),
             last_t: None,
             last_rigid_body: self.initial_rigid_body,
+            last_integral: None,
             steps: 0,
         };
         let mut result = if self.config.control_period.is_some() {
@@ -424,6 +434,7 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
             steps: recorder.steps,
             metrics: recorder.metrics.finish(),
             final_rigid_body: recorder.last_rigid_body,
+            final_integral: recorder.last_integral,
         }
     }
 
@@ -591,6 +602,7 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
                 r,
                 &first.wrench,
                 &first.diagnostics,
+                self.controller.integral_report(&state.1),
             )?;
             if k == n {
                 break;
@@ -685,7 +697,15 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
                     z = z_next;
                 }
             }
-            rec.record(&self.plant, t, &x, &r, &held, &diagnostics)?;
+            rec.record(
+                &self.plant,
+                t,
+                &x,
+                &r,
+                &held,
+                &diagnostics,
+                self.controller.integral_report(&z),
+            )?;
             if k == n {
                 break;
             }

@@ -16,7 +16,9 @@
 
 use std::io::Write;
 
-use aerobat_core::{Actuation, Diagnostics, FiniteCheck, ReferenceSample, RigidBodyState, Wrench};
+use aerobat_core::{
+    Actuation, Diagnostics, FiniteCheck, IntegralReport, ReferenceSample, RigidBodyState, Wrench,
+};
 use aerobat_so3::TwistComponents;
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 
@@ -103,6 +105,9 @@ pub struct TraceRow {
     pub saturation: f64,
     /// The controller's diagnostics of its most recent evaluation.
     pub diagnostics: Diagnostics,
+    /// The controller's integral and estimator states, for laws that have them
+    /// ([`aerobat_core::Controller::integral_report`]; `None` from [`TraceRow::new`]).
+    pub integral: Option<IntegralReport>,
 }
 
 /// An angle θ ∈ [0, π] kept as its pair (sin θ ≥ 0, cos θ), unit to rounding, so that runs
@@ -269,6 +274,7 @@ impl TraceRow {
             rotor_forces: actuation.rotor_forces,
             saturation: actuation.saturation,
             diagnostics: *diagnostics,
+            integral: None,
         }
     }
 
@@ -490,6 +496,39 @@ impl<S: TraceSink> TraceSink for Decimate<S> {
     }
 }
 
+/// The columns a trace of an integral law appends after [`COLUMNS`]
+/// ([`CsvTraceWriter::with_integral_columns`]): ∫d (world; ∫d̄ in reference coordinates for the
+/// quasi-static law, m·s), ∫δ (rad·s), k̂ and â (world, m/s²). Rows without an
+/// [`IntegralReport`] write the consistent values 0, 0, 0, 0, 1, 0, 0, 0.
+pub const INTEGRAL_COLUMNS: [&str; 8] = [
+    "integral_x",
+    "integral_y",
+    "integral_z",
+    "integral_delta",
+    "thrust_scale",
+    "disturbance_x",
+    "disturbance_y",
+    "disturbance_z",
+];
+
+/// The values of the [`INTEGRAL_COLUMNS`] of a row.
+#[must_use]
+pub fn integral_columns(report: Option<&IntegralReport>) -> [f64; 8] {
+    report.map_or([0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0], |r| {
+        let (q, a) = (&r.position_integral, &r.disturbance_world);
+        [
+            q.x,
+            q.y,
+            q.z,
+            r.twist_integral,
+            r.thrust_scale,
+            a.x,
+            a.y,
+            a.z,
+        ]
+    })
+}
+
 /// Writes rows as CSV: the header row [`COLUMNS`], then one line per row. Numbers are written
 /// with their shortest round-trip digits (Ryū, exponent notation for tiny and huge values), so
 /// parsing a field gives back the same `f64` bit for bit. A row is formatted into a line buffer
@@ -513,6 +552,8 @@ impl<S: TraceSink> TraceSink for Decimate<S> {
 #[derive(Debug)]
 pub struct CsvTraceWriter<W: Write> {
     out: std::io::BufWriter<W>,
+    /// Whether the [`INTEGRAL_COLUMNS`] follow.
+    integral: bool,
     /// The line being formatted (41 numbers of at most 24 bytes, commas, newline).
     line: Vec<u8>,
 }
@@ -520,11 +561,30 @@ pub struct CsvTraceWriter<W: Write> {
 impl<W: Write> CsvTraceWriter<W> {
     /// Wraps `writer` in a buffer and writes the header row.
     pub fn new(writer: W) -> Result<Self, SimError> {
+        Self::create(writer, false)
+    }
+
+    /// Like [`CsvTraceWriter::new`], with the [`INTEGRAL_COLUMNS`] after the [`COLUMNS`].
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_sim::CsvTraceWriter;
+    /// let w = CsvTraceWriter::with_integral_columns(Vec::new())?;
+    /// let text = String::from_utf8(w.into_inner()?).unwrap();
+    /// assert!(text.trim_end().ends_with(",thrust_scale,disturbance_x,disturbance_y,disturbance_z"));
+    /// # Ok::<(), aerobat_sim::SimError>(())
+    /// ```
+    pub fn with_integral_columns(writer: W) -> Result<Self, SimError> {
+        Self::create(writer, true)
+    }
+
+    fn create(writer: W, integral: bool) -> Result<Self, SimError> {
         let mut out = std::io::BufWriter::with_capacity(1 << 16, writer);
-        write_header(&mut out).map_err(|e| SimError::from_io(&e))?;
+        write_header(&mut out, integral).map_err(|e| SimError::from_io(&e))?;
         Ok(Self {
             out,
-            line: Vec::with_capacity(COLUMN_COUNT * 25 + 1),
+            integral,
+            line: Vec::with_capacity((COLUMN_COUNT + INTEGRAL_COLUMNS.len()) * 25 + 1),
         })
     }
 
@@ -536,8 +596,9 @@ impl<W: Write> CsvTraceWriter<W> {
     }
 }
 
-fn write_header<W: Write>(out: &mut W) -> std::io::Result<()> {
-    for (i, name) in COLUMNS.iter().enumerate() {
+fn write_header<W: Write>(out: &mut W, integral: bool) -> std::io::Result<()> {
+    let extra: &[&str] = if integral { &INTEGRAL_COLUMNS } else { &[] };
+    for (i, name) in COLUMNS.iter().chain(extra).enumerate() {
         if i > 0 {
             out.write_all(b",")?;
         }
@@ -574,6 +635,12 @@ impl<W: Write> TraceSink for CsvTraceWriter<W> {
                 line.push(b',');
             }
             push_f64(line, v);
+        }
+        if self.integral {
+            for v in integral_columns(row.integral.as_ref()) {
+                line.push(b',');
+                push_f64(line, v);
+            }
         }
         line.push(b'\n');
         self.out.write_all(line).map_err(|e| SimError::from_io(&e))

@@ -686,6 +686,7 @@ impl Prepared {
             steps: 0,
             metrics: None,
             final_rigid_body: self.initial_state,
+            final_integral: None,
         }
     }
 
@@ -727,6 +728,7 @@ impl Prepared {
                 steps: 0,
                 metrics: None,
                 final_rigid_body: *x0,
+                final_integral: None,
             },
         }
     }

@@ -517,6 +517,16 @@ impl Controller for IntegralLee {
         ReferenceOrder::Snap
     }
 
+    fn integral_report(&self, z: &Vector3<f64>) -> Option<aerobat_core::IntegralReport> {
+        let b = self.bound;
+        Some(aerobat_core::IntegralReport {
+            position_integral: z.map(|v| v.clamp(-b, b)),
+            twist_integral: 0.0,
+            thrust_scale: 1.0,
+            disturbance_world: Vector3::zeros(),
+        })
+    }
+
     /// q(0) = 0.
     fn initial_state(&self, _t: f64, _x: &RigidBodyState, _r: &ReferenceSample) -> Vector3<f64> {
         Vector3::zeros()

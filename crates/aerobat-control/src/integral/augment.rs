@@ -106,3 +106,17 @@ impl Augmentation {
         rate
     }
 }
+
+impl IntegralState {
+    /// The states as the law uses them (integrals and estimate clamped), for traces.
+    pub(crate) fn report(&self, augmentation: &Augmentation) -> aerobat_core::IntegralReport {
+        let (position_integral, twist_integral) = augmentation.integrals(self);
+        let (thrust_scale, disturbance_world) = augmentation.model(self);
+        aerobat_core::IntegralReport {
+            position_integral,
+            twist_integral,
+            thrust_scale,
+            disturbance_world,
+        }
+    }
+}

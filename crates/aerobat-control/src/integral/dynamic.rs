@@ -226,6 +226,10 @@ impl Controller for IntegralDynamicFeedback {
         ReferenceOrder::Snap
     }
 
+    fn integral_report(&self, z: &Self::State) -> Option<aerobat_core::IntegralReport> {
+        Some(z.1.report(&self.augmentation))
+    }
+
     /// ξ(0) as the plain law, the integral state at its consistent start
     /// ([`IntegralState::consistent`]).
     fn initial_state(&self, t: f64, x: &RigidBodyState, r: &ReferenceSample) -> Self::State {

@@ -223,6 +223,10 @@ impl Controller for IntegralQuasiStaticFeedback {
         Some(Singularity::OrthogonalThrust)
     }
 
+    fn integral_report(&self, z: &IntegralState) -> Option<aerobat_core::IntegralReport> {
+        Some(z.report(&self.augmentation))
+    }
+
     /// The consistent start ([`IntegralState::consistent`]).
     fn initial_state(&self, _t: f64, x: &RigidBodyState, _r: &ReferenceSample) -> IntegralState {
         IntegralState::consistent(x)
@@ -265,7 +269,7 @@ impl Controller for IntegralQuasiStaticFeedback {
         let solved = Solved {
             position_error: s.position_error_frame,
             twist: s.twist,
-            thrust_axis_world: s.thrust_axis_world,
+            thrust_axis_world: x.world_from_body.matrix().column(2).into_owned(),
             xi1: s.xi1,
             thrust: s.wrench.thrust,
         };

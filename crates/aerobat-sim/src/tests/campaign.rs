@@ -126,6 +126,7 @@ fn synthetic(max_error: f64, final_error: f64, completed: bool) -> RunReport {
         steps: 9,
         metrics: Some(metrics),
         final_rigid_body: RigidBodyState::at_rest(Vector3::zeros()),
+        final_integral: None,
     }
 }
 
