@@ -16,6 +16,9 @@ use std::time::{SystemTime, UNIX_EPOCH};
 /// Start and end markers of the generated part of docs/performance.md.
 const BEGIN: &str = "<!-- xtask bench: generated section, do not edit by hand -->";
 const END: &str = "<!-- xtask bench: end of generated section -->";
+/// Markers of the README's Speed table, which `cargo xtask bench` regenerates.
+const README_BEGIN: &str = "<!-- xtask bench: README speed table, do not edit by hand -->";
+const README_END: &str = "<!-- xtask bench: end of README speed table -->";
 
 /// The command the generated section names.
 const COMMAND: &str = "cargo xtask bench";
@@ -179,6 +182,17 @@ fn run_inner(root: &Path, args: &[String]) -> Result<(), String> {
     std::fs::write(&doc_path, splice(&doc, &section))
         .map_err(|e| format!("cannot write {}: {e}", doc_path.display()))?;
     println!("xtask bench: updated {}", doc_path.display());
+
+    let readme_path = root.join("README.md");
+    let readme = std::fs::read_to_string(&readme_path)
+        .map_err(|e| format!("cannot read {}: {e}", readme_path.display()))?;
+    let table = readme_speed(&machine, &estimates, peer.as_ref());
+    std::fs::write(
+        &readme_path,
+        splice_between(&readme, &table, README_BEGIN, README_END),
+    )
+    .map_err(|e| format!("cannot write {}: {e}", readme_path.display()))?;
+    println!("xtask bench: updated {}", readme_path.display());
 
     let failed: Vec<&Check> = checks.iter().filter(|c| c.pass == Some(false)).collect();
     for c in &checks {
@@ -787,15 +801,83 @@ fn peer_table(s: &mut String, p: &Peer, estimates: &[Estimate]) {
     );
 }
 
+/// The README's short Speed table: the headline rows of this run, with the date and command.
+fn readme_speed(machine: &Machine, estimates: &[Estimate], peer: Option<&Peer>) -> String {
+    let get = |id: &str| estimates.iter().find(|e| e.id == id).map(|e| e.median_ns);
+    let ns = |v: Option<f64>| v.map_or_else(|| "—".to_owned(), format_ns);
+    let mut s = String::new();
+    let _ = writeln!(s, "{README_BEGIN}");
+    let _ = writeln!(
+        s,
+        "| median of `{COMMAND}`, {} | dynamic | quasi-static | Lee (baseline) |",
+        machine.date
+    );
+    let _ = writeln!(s, "| --- | --- | --- | --- |");
+    let row = |s: &mut String, what: &str, ids: [&str; 3]| {
+        let _ = writeln!(
+            s,
+            "| {what} | {} | {} | {} |",
+            ns(get(ids[0])),
+            ns(get(ids[1])),
+            ns(get(ids[2]))
+        );
+    };
+    row(
+        &mut s,
+        "one controller evaluation",
+        [
+            "control/evaluate/dynamic",
+            "control/evaluate/quasi_static",
+            "control/evaluate/lee",
+        ],
+    );
+    row(
+        &mut s,
+        "closed-loop step, sampled-data (reference, law, RKMK4)",
+        [
+            "sim/step_sampled/dynamic",
+            "sim/step_sampled/quasi_static",
+            "sim/step_sampled/lee",
+        ],
+    );
+    row(
+        &mut s,
+        "10 s flight at 1 kHz, sampled-data",
+        [
+            "sim/flight_10s_sampled/dynamic",
+            "sim/flight_10s_sampled/quasi_static",
+            "sim/flight_10s_sampled/lee",
+        ],
+    );
+    let rotorpy = peer
+        .and_then(|p| p.numbers.get("rotorpy_1khz_total_s").copied())
+        .zip(get("sim/flight_10s_csv/dynamic"))
+        .map_or_else(
+            || "not measured (`cargo xtask bench --peer`)".to_owned(),
+            |(theirs_s, ours_ns)| format!("{:.0}× faster", theirs_s * 1e9 / ours_ns),
+        );
+    let _ = writeln!(
+        s,
+        "| 10 s flight with its CSV trace, vs RotorPy's SE3 controller and simulator | {rotorpy} | | |"
+    );
+    let _ = writeln!(s, "{README_END}");
+    s
+}
+
 /// Replaces the generated section of `doc` (or appends it).
 fn splice(doc: &str, section: &str) -> String {
-    match (doc.find(BEGIN), doc.find(END)) {
+    splice_between(doc, section, BEGIN, END)
+}
+
+/// Replaces the text from `begin` to `end` (markers included) with `section`, or appends it.
+fn splice_between(doc: &str, section: &str, begin: &str, end: &str) -> String {
+    match (doc.find(begin), doc.find(end)) {
         (Some(b), Some(e)) if e > b => {
             format!(
                 "{}{}{}",
                 &doc[..b],
                 section.trim_end(),
-                &doc[e + END.len()..]
+                &doc[e + end.len()..]
             )
         }
         _ => {
@@ -830,6 +912,31 @@ mod tests {
         assert_eq!(json_number_in(bench, "throughput", "Elements"), Some(1e6));
         let none = r#"{"throughput":null,"full_id":"a/b"}"#;
         assert_eq!(json_number_in(none, "throughput", "Elements"), None);
+    }
+
+    #[test]
+    fn readme_table_names_the_run_and_marks_missing_rows() {
+        let machine = Machine {
+            date: "2026-12-18".to_owned(),
+            ..Machine::detect()
+        };
+        let estimates = [Estimate {
+            id: "control/evaluate/dynamic".to_owned(),
+            median_ns: 104.0,
+            mean_ns: 100.0,
+            elements: None,
+            fresh: true,
+        }];
+        let table = readme_speed(&machine, &estimates, None);
+        assert!(table.starts_with(README_BEGIN));
+        assert!(table.trim_end().ends_with(README_END));
+        assert!(table.contains("`cargo xtask bench`, 2026-12-18"));
+        assert!(table.contains("| one controller evaluation | 104.0 ns | — | — |"));
+        assert!(table.contains("not measured (`cargo xtask bench --peer`)"));
+        let readme = format!("# R\n\n{README_BEGIN}\nold\n{README_END}\n\nafter\n");
+        let spliced = splice_between(&readme, &table, README_BEGIN, README_END);
+        assert!(!spliced.contains("old"));
+        assert!(spliced.ends_with("\n\nafter\n"));
     }
 
     #[test]

@@ -1,5 +1,5 @@
 //! The mechanical layering check: reads every `crates/*/Cargo.toml` and reports each dependency
-//! that breaks the architecture invariants of DESIGN.md §2 — which internal crates each crate may
+//! that breaks the architecture invariants of ARCHITECTURE.md ("Layering rules") — which internal crates each crate may
 //! use, faer only inside aerobat-flat, and no std-only dependency in aerobat-so3, aerobat-core or
 //! aerobat-control (they must stay buildable for a flight controller). A tiny line-based reader of
 //! the dependency tables is enough for our manifests and keeps xtask std-only.
@@ -62,7 +62,7 @@ const RULES: &[Rule] = &[
     },
 ];
 
-/// Crates that only aerobat-flat may use (DESIGN.md: faer appears only inside the planner).
+/// Crates that only aerobat-flat may use (faer appears only inside the planner).
 const FLAT_ONLY: &[&str] = &["faer"];
 
 /// One broken rule.
@@ -144,7 +144,9 @@ fn check_manifest(manifest: &str) -> Result<Vec<Violation>, String> {
         };
         if dep.starts_with("aerobat") {
             if !rule.internal.contains(&dep.as_str()) {
-                violations.push(violation("not allowed by the layering of DESIGN.md §2"));
+                violations.push(violation(
+                    "not allowed by the layering rules of ARCHITECTURE.md",
+                ));
             }
         } else if FLAT_ONLY.contains(&dep.as_str()) && name != "aerobat-flat" {
             violations.push(violation("faer is confined to aerobat-flat"));

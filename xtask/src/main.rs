@@ -1,7 +1,7 @@
 //! aerobat's developer tasks, std only: `cargo xtask verify [--quick]` runs a linear list of
 //! named checks (format, lints, tests, benches in test mode, docs, layering) and stops at the
 //! first failure with a hint on how to fix it; `cargo xtask layers` runs only the mechanical
-//! check of the crate layering of DESIGN.md §2 / ARCHITECTURE.md; `cargo xtask bench` runs the
+//! check of the crate layering of ARCHITECTURE.md; `cargo xtask bench` runs the
 //! criterion benchmarks and writes `target/bench-summary.json` and the tables of
 //! `docs/performance.md` (see `bench.rs`).
 
@@ -87,7 +87,7 @@ const STEPS: &[Step] = &[
                 Err(format!("{} layering violation(s)", violations.len()))
             }
         },
-        hint: "a crate depends on something DESIGN.md §2 forbids; remove the dependency or move the code to the right layer",
+        hint: "a crate depends on something the layering rules of ARCHITECTURE.md forbid; remove the dependency or move the code to the right layer",
     },
 ];
 

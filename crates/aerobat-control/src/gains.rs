@@ -4,8 +4,7 @@
 //! of the two moving-frame feedbacks ([`DynamicGains`], [`QuasiStaticGains`]).
 //!
 //! The defaults put every pole at [`DEFAULT_POLE`] = −1.5 rad/s: slow, critically damped error
-//! dynamics, matching the "slow error dynamics" of the paper's illustration (§5) and the loop
-//! figures of the project's NOTES.
+//! dynamics, matching the "slow error dynamics" of the paper's illustration (§5).
 
 use crate::error::ControlDesignError;
 

@@ -1,8 +1,9 @@
 //! What both moving-frame feedbacks share: the attitude error D = R_Rᵀ R with its tilt–twist
 //! decomposition and rates ([`AttitudeError`]), the inversion of a commanded r⁽⁴⁾ and δ̈ into
-//! the body angular acceleration ω̇ and ξ̇₂ = f̈/m ([`invert`], NOTES "One inversion shared by both
-//! controllers"), the static feedback (15) τ = Θω̇ + ω × Θω, and the transport of derivatives
-//! between the world and the moving reference frame (R_Rᵀ d⁽ⁿ⁾ = Σ C(n,k) M_k d̄⁽ⁿ⁻ᵏ⁾, `Transport`).
+//! the body angular acceleration ω̇ and ξ̇₂ = f̈/m ([`invert`]; docs/derivation.md, "The
+//! inversion both laws share"), the static feedback (15) τ = Θω̇ + ω × Θω, and the transport of
+//! derivatives between the world and the moving reference frame
+//! (R_Rᵀ d⁽ⁿ⁾ = Σ C(n,k) M_k d̄⁽ⁿ⁻ᵏ⁾, `Transport`).
 
 use aerobat_core::{
     ControlError, FiniteCheck, ReferenceSample, RigidBodyParams, RigidBodyState, Singularity,
@@ -68,7 +69,7 @@ impl AttitudeError {
         let omega_error_body = x.omega_body - omega_reference_body;
         let m = d.matrix();
         // δ̇ = ω_Dᶻ − (D_zˣ ω_Pˣ + D_zʸ ω_Pʸ)/(1 + D_zᶻ) with (ω_Pˣ, ω_Pʸ) = Rz₂(δ)(ω_Dˣ, ω_Dʸ)
-        // (NOTES, (10)–(12)). Since (D_zˣ, D_zʸ)·Rz₂(δ) = −(D₂₀, D₂₁) (the last row of D = P·Δ),
+        // (docs/derivation.md, (10)–(12)). Since (D_zˣ, D_zʸ)·Rz₂(δ) = −(D₂₀, D₂₁) (the last row of D = P·Δ),
         // δ̇ = ω_Dᶻ + (D₂₀ ω_Dˣ + D₂₁ ω_Dʸ)/(1 + D_zᶻ), with no trigonometry.
         let twist_rate = omega_error_body.z
             + tilt_twist.inv_margin()

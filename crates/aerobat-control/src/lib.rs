@@ -9,8 +9,8 @@
 //! ([`InertialQuasiStatic`]) and a ZYX Euler-angle cascade ([`EulerCascade`]), each reporting its
 //! own singular configurations as typed errors.
 //!
-//! The moving-frame laws follow the derivation of the project's paper NOTES (authoritative over
-//! the printed paper: errata 4–10). Every law implements [`aerobat_core::Controller`], takes the
+//! The moving-frame laws follow the derivation of docs/derivation.md (which corrects the printed
+//! paper: errata 4–10). Every law implements [`aerobat_core::Controller`], takes the
 //! controller's own model (m, Θ) as an [`aerobat_core::RigidBodyParams`] value, never allocates
 //! or panics in `evaluate`, and returns a typed [`aerobat_core::ControlError`] (never NaN) on
 //! singular configurations ([`Thresholds`], [`BaselineThresholds`]) or non-finite input.

@@ -1,7 +1,7 @@
 //! The moving-frame quasi-static feedback of Konz & Rudolph §4.2: no controller state; the
 //! position error in reference coordinates d̄ = R_Rᵀ(r − r_R) obeys 2nd-order linear dynamics
 //! (21a) along the reference thrust axis ē_z and 4th-order dynamics (21b) along ē_x, ē_y, with
-//! the thrust solved from the force balance (23) (NOTES form, which avoids errata 7 and 8).
+//! the thrust solved from the force balance (23) (the form of docs/derivation.md, which avoids errata 7 and 8).
 
 use aerobat_core::{
     ControlError, ControlOutput, Controller, Diagnostics, ReferenceOrder, ReferenceSample,

@@ -238,7 +238,7 @@ fn check_reference<T: PositionTrajectory>(
             h,
         );
         collected.push("tau", flat_v(&(rot * torque)), approx);
-        // The flatness identities (exact; NOTES: "One inversion shared by both controllers").
+        // The flatness identities (exact; docs/derivation.md, "The inversion both laws share").
         let e3 = Vector3::z();
         let (w, wd) = (r.omega_derivatives[0], r.omega_derivatives[1]);
         let [f0, f1, f2] = r.specific_thrust;

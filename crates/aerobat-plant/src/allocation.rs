@@ -3,7 +3,7 @@
 //! p × F e_z, reaction torque c_i F_i about e_z), the paper's "+" layout, the "x" layout, and its
 //! inverse, factored once at construction.
 //!
-//! Rotor numbering (see `ROTORS.md`): "+" has rotor 1 at +a e_y, 2 at −a e_y, 3 at −a e_x, 4 at
+//! Rotor numbering (docs/conventions.md): "+" has rotor 1 at +a e_y, 2 at −a e_y, 3 at −a e_x, 4 at
 //! +a e_x, rotors 1 and 2 clockwise (reaction torque +b), 3 and 4 counter-clockwise (−b); "x" is
 //! the "+" layout turned by −45° about e_z: 1 front-left, 2 rear-right, 3 rear-left, 4
 //! front-right, same spins.
@@ -101,7 +101,7 @@ impl RotorGeometry {
     }
 
     /// A standard layout with arm length a > 0 (m, center of mass to rotor hub) and torque
-    /// coefficient b > 0 (m); numbering in the module docs and `ROTORS.md`.
+    /// coefficient b > 0 (m); numbering in the module docs and docs/conventions.md.
     ///
     /// # Example
     /// ```

@@ -10,7 +10,7 @@
 //! mixer, body drag), [`Quadrotor`] (the [`aerobat_core::Plant`] with state
 //! [`aerobat_core::RigidBodyState`]; gravity, [`Wind`], external wrench) and
 //! [`LaggedQuadrotor`] (the same vehicle with rotor forces as extra states). Rotor numbering:
-//! see `ROTORS.md` of this crate and docs/conventions.md.
+//! see docs/conventions.md ("Rotor numbering and allocation").
 
 mod allocation;
 mod mixer;

@@ -284,9 +284,9 @@ pub(crate) fn rkmk4_with_first_stage<S: State, V: VectorField<S>>(
 }
 
 /// [`rkmk4_with_first_stage`] inlined into its caller: for the held-command step, whose stages
-/// are small, so that the state is not returned through memory and copied (−167 instructions a
-/// quasi-static sampled step). Not for closure fields that carry a control law: inlining the
-/// three stage calls there made the continuous-time step slower (1.29 → 1.42 µs).
+/// are small, so that the state is not returned through memory and copied. Not for closure
+/// fields that carry a control law, whose stages are large: inlining them there makes the
+/// continuous-time step slower (docs/performance.md).
 #[inline(always)]
 fn rkmk4_inlined<S: State, V: VectorField<S>>(
     x: &S,

@@ -328,8 +328,8 @@ impl<S: TraceSink> Recorder<S> {
             self.sink.record(&row)?;
         }
         self.last_t = Some(t);
-        // Field by field: the 144-byte state in one piece is an out-of-line `memcpy` call at
-        // every step (x86-64 inlines copies up to 128 bytes), the parts are a few moves each.
+        // Field by field: a copy of the whole state is an out-of-line `memcpy` call at every
+        // step, the parts are a few moves each.
         let last = &mut self.last_rigid_body;
         last.position_world = rb.position_world;
         last.velocity_world = rb.velocity_world;

@@ -1,5 +1,5 @@
-//! Traces: one [`TraceRow`] per integration step with everything the trace CSV of DESIGN.md §5
-//! needs, and the [`TraceSink`]s rows are streamed to as they are produced — a `Vec` (collect),
+//! Traces: one [`TraceRow`] per integration step with everything the trace CSV contract of
+//! docs/output-format.md needs, and the [`TraceSink`]s rows are streamed to as they are produced — a `Vec` (collect),
 //! [`CsvTraceWriter`] (CSV with full round-trip precision), [`Decimate`] (every n-th row and the
 //! last), or `()` (discard; metrics only).
 //!
@@ -22,13 +22,13 @@ use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 
 use crate::error::SimError;
 
-/// Number of columns DESIGN.md §5 fixes (in this order, first).
-pub const DESIGN_COLUMN_COUNT: usize = 37;
+/// Number of columns the trace contract of docs/output-format.md fixes (in this order, first).
+pub const STABLE_COLUMN_COUNT: usize = 37;
 
-/// Number of columns of a trace row, [`DESIGN_COLUMN_COUNT`] plus the extras.
+/// Number of columns of a trace row, [`STABLE_COLUMN_COUNT`] plus the extras.
 pub const COLUMN_COUNT: usize = 41;
 
-/// The column names of the trace CSV: DESIGN.md §5, then `saturation`, `free_fall_margin`,
+/// The column names of the trace CSV: the stable columns of docs/output-format.md, then `saturation`, `free_fall_margin`,
 /// `singularity_margin`, `thrust_axis_alignment`.
 pub const COLUMNS: [&str; COLUMN_COUNT] = [
     "t",
@@ -547,8 +547,8 @@ fn write_header<W: Write>(out: &mut W) -> std::io::Result<()> {
 }
 
 /// Appends `v` so that `str::parse::<f64>` returns it exactly: the shortest round-trip digits
-/// (Ryū), `0`/`-0` for zeros and `NaN`/`inf`/`-inf` for non-finite values. Ryū formats a number in
-/// ≈ 20 ns where `Display` takes several times that, which matters at 41 columns per row.
+/// (Ryū), `0`/`-0` for zeros and `NaN`/`inf`/`-inf` for non-finite values. Ryū is several times
+/// faster than `Display`, which matters at 41 columns per row.
 fn push_f64(line: &mut Vec<u8>, v: f64) {
     if v == 0.0 {
         line.extend_from_slice(if v.is_sign_negative() { b"-0" } else { b"0" });

@@ -3,7 +3,7 @@
 //! Δ = Rz(δ) a rotation about the body z axis. Also the angular-velocity relations (10)–(12):
 //! ω_D = W(D_z, δ)·ϖ with ϖ = (ω_Pˣ, ω_Pʸ, δ̇) and the constraint (11) on ω_Pᶻ.
 //!
-//! Errata (see the paper's NOTES.md): the printed Δ matrix and eq. (9) have garbled indices; the
+//! Errata (docs/derivation.md, item 3): the printed Δ matrix and eq. (9) have garbled indices; the
 //! twist is δ = atan2(D₁₀ − D₀₁, D₀₀ + D₁₁) (0-based row, column), because the upper-left 2×2
 //! block of D is the symmetric block S of P times Rz₂(δ) and tr S = 1 + D_zᶻ > 0. That form loses
 //! ε/(1 + D_zᶻ) near the singular set, so δ is computed as atan2(Δ₁₀, Δ₀₀) with Δ = PᵀD (by its

@@ -1,4 +1,4 @@
-//! What a run leaves behind: `trace.csv` (streamed while the simulation runs, DESIGN.md §5
+//! What a run leaves behind: `trace.csv` (streamed while the simulation runs, docs/output-format.md
 //! columns first), `summary.json` (the [`Summary`]), the comparison table of `aerobat compare`
 //! (CSV and Markdown) and the per-run CSV of `aerobat campaign`; and the [`Recorder`] sink that
 //! writes the CSV and keeps a thinned copy of the rows in memory for the plots.
@@ -121,7 +121,7 @@ pub struct Failure {
     pub cause: String,
 }
 
-/// The result of one run, as written to `summary.json` (DESIGN.md §5).
+/// The result of one run, as written to `summary.json` (docs/output-format.md).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Summary {
     /// Scenario name.

@@ -1,6 +1,6 @@
 //! End-to-end: the `aerobat` binary flies every built-in scenario with both moving-frame
 //! controllers, and the tracking claims are checked from the files it writes — the trace CSV a
-//! user would read (DESIGN.md §5 columns, in order) and `summary.json` — not from the library.
+//! user would read (the stable columns of docs/output-format.md, in order) and `summary.json` — not from the library.
 //!
 //! Claims checked, per scenario and controller:
 //! - the run completes, exit status 0, and all seven outputs exist;

@@ -86,7 +86,7 @@ fn plus_matrix_is_the_papers_a_entry_by_entry() {
 
 #[test]
 fn geometric_reading_of_a_holds() {
-    // DESIGN.md §4: rotor 1 at +a e_y, 2 at −a e_y, 3 at −a e_x, 4 at +a e_x, factors +b, +b, −b, −b.
+    // docs/conventions.md: rotor 1 at +a e_y, 2 at −a e_y, 3 at −a e_x, 4 at +a e_x, factors +b, +b, −b, −b.
     let positions = [
         Vector3::new(0.0, A, 0.0),
         Vector3::new(0.0, -A, 0.0),

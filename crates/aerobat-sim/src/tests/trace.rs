@@ -1,4 +1,4 @@
-//! Trace tests: the CSV header is exactly DESIGN.md §5 followed by the extras, every number
+//! Trace tests: the CSV header is exactly the stable columns of docs/output-format.md followed by the extras, every number
 //! round-trips bit for bit, quaternions have w ≥ 0 and represent the attitude, and decimation
 //! keeps every n-th row and the last one without changing the metrics.
 
@@ -7,11 +7,11 @@ use approx::assert_relative_eq;
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::systems::{Circle, GeometricPd, TestPlant, hover_at, perturbed_start};
-use crate::trace::{COLUMNS, DESIGN_COLUMN_COUNT, quaternion_wxyz};
+use crate::trace::{COLUMNS, STABLE_COLUMN_COUNT, quaternion_wxyz};
 use crate::{CsvTraceWriter, SimConfig, Simulation, TraceRow, TraceSink};
 
-/// The trace columns as DESIGN.md §5 writes them.
-const DESIGN_HEADER: &str = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,x_ref,y_ref,z_ref,qw_ref,qx_ref,qy_ref,qz_ref,\
+/// The stable trace columns as docs/output-format.md writes them.
+const STABLE_HEADER: &str = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,x_ref,y_ref,z_ref,qw_ref,qx_ref,qy_ref,qz_ref,\
 dx,dy,dz,dbar_x,dbar_y,dbar_z,alpha,delta,thrust,tau_x,tau_y,tau_z,f1,f2,f3,f4";
 
 fn sim(config: SimConfig) -> Simulation<TestPlant, GeometricPd, Circle> {
@@ -53,10 +53,10 @@ fn csv_header_is_the_design_header_then_the_extras() {
     )
     .expect("ASCII");
     let header = text.trim_end();
-    assert_eq!(DESIGN_HEADER.split(',').count(), DESIGN_COLUMN_COUNT);
-    assert!(header.starts_with(&format!("{DESIGN_HEADER},")));
+    assert_eq!(STABLE_HEADER.split(',').count(), STABLE_COLUMN_COUNT);
+    assert!(header.starts_with(&format!("{STABLE_HEADER},")));
     assert_eq!(
-        &header[DESIGN_HEADER.len() + 1..],
+        &header[STABLE_HEADER.len() + 1..],
         "saturation,free_fall_margin,singularity_margin,thrust_axis_alignment"
     );
     assert_eq!(header.split(',').collect::<Vec<_>>(), COLUMNS);

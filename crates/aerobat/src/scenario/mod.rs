@@ -1,5 +1,5 @@
 //! Scenarios: what to fly, with which vehicle and controller, and how to simulate it — loaded
-//! from TOML (the schema of `docs/scenario-format.md`, DESIGN.md §5) or from the built-in
+//! from TOML (the schema of `docs/scenario-format.md`) or from the built-in
 //! scenarios under `crates/aerobat/scenarios/` (embedded in the binary).
 //!
 //! Loading is three steps, each of which fails with a [`ScenarioError`] that names the key

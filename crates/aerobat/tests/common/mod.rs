@@ -33,8 +33,8 @@ pub fn tmp_dir(name: &str) -> PathBuf {
     dir
 }
 
-/// The DESIGN.md §5 trace columns, in order.
-pub const DESIGN_COLUMNS: [&str; 37] = [
+/// The stable trace columns of docs/output-format.md, in order.
+pub const STABLE_COLUMNS: [&str; 37] = [
     "t", "x", "y", "z", "vx", "vy", "vz", "qw", "qx", "qy", "qz", "wx", "wy", "wz", "x_ref",
     "y_ref", "z_ref", "qw_ref", "qx_ref", "qy_ref", "qz_ref", "dx", "dy", "dz", "dbar_x", "dbar_y",
     "dbar_z", "alpha", "delta", "thrust", "tau_x", "tau_y", "tau_z", "f1", "f2", "f3", "f4",
@@ -71,14 +71,14 @@ impl Trace {
         Self { header, rows }
     }
 
-    /// The header starts with the DESIGN.md §5 columns in order.
+    /// The header starts with the stable columns in order.
     pub fn assert_design_header(&self) {
         assert!(
-            self.header.len() >= DESIGN_COLUMNS.len(),
+            self.header.len() >= STABLE_COLUMNS.len(),
             "header {:?}",
             self.header
         );
-        assert_eq!(&self.header[..DESIGN_COLUMNS.len()], &DESIGN_COLUMNS[..]);
+        assert_eq!(&self.header[..STABLE_COLUMNS.len()], &STABLE_COLUMNS[..]);
     }
 
     /// The value of `column` in row `k`.
