@@ -240,8 +240,9 @@ fn assert_sampling_does_not_allocate<T: PositionTrajectory>(
         let t = start + (end - start) * f64::from(k) / 10.0;
         assert!(reference.sample(t).is_ok(), "{name} is regular at t = {t}");
         assert_no_allocation(name, || reference.sample(t));
+        let mut buffer = aerobat_core::ReferenceSample::zeroed();
         assert_no_allocation(name, || {
-            reference.sample_to_order(t, aerobat_core::ReferenceOrder::Snap)
+            reference.sample_into(t, aerobat_core::ReferenceOrder::Snap, &mut buffer)
         });
     }
 }

@@ -15,7 +15,7 @@ mod state;
 
 pub use controller::{ControlError, ControlOutput, Controller, Diagnostics, Singularity};
 pub use finite::FiniteCheck;
-pub use plant::{Actuation, Plant};
+pub use plant::{Actuation, Plant, PlantOutput};
 pub use reference::{Reference, ReferenceError, ReferenceOrder, ReferenceSample};
 pub use rigid_body::{ParamError, RigidBodyParams, RigidBodyState, RigidBodyTangent, Wrench};
 pub use state::{State, Tangent};

@@ -1,6 +1,6 @@
 //! The plant seam: a vehicle model with its own state (the rigid body, plus e.g. rotor forces
-//! when motors lag) that turns a commanded wrench into a state derivative, and reports what its
-//! actuators actually applied.
+//! when motors lag) that turns a commanded wrench into a state derivative, puts out what a
+//! controller measures ([`PlantOutput`]), and reports what its actuators actually applied.
 
 use crate::rigid_body::{RigidBodyState, Wrench};
 use crate::state::State;
@@ -27,6 +27,34 @@ impl Actuation {
     }
 }
 
+/// What a plant puts out at a state: what a controller measures. Today that is the rigid-body
+/// state itself (full-state feedback), which is also the truth the simulator records; the type
+/// is `#[non_exhaustive]` so that sensor readings (an IMU, a position fix) can be added beside
+/// it without breaking plants or callers.
+///
+/// # Example
+/// ```
+/// use aerobat_core::{PlantOutput, RigidBodyState};
+/// use nalgebra::Vector3;
+/// let x = RigidBodyState::at_rest(Vector3::new(0.0, 0.0, 1.0));
+/// assert_eq!(PlantOutput::full_state(x).rigid_body, x);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub struct PlantOutput {
+    /// The rigid-body state (position, velocity, attitude, body rates).
+    pub rigid_body: RigidBodyState,
+}
+
+impl PlantOutput {
+    /// The output of a plant whose controller measures the whole rigid-body state.
+    #[must_use]
+    #[inline(always)]
+    pub fn full_state(rigid_body: RigidBodyState) -> Self {
+        Self { rigid_body }
+    }
+}
+
 /// A vehicle model Σ: systems are immutable (`&self`); the simulator owns the state.
 pub trait Plant {
     /// The plant's state (at least the rigid body).
@@ -41,27 +69,9 @@ pub trait Plant {
         x: &Self::State,
         wrench_cmd: &Wrench,
     ) -> <Self::State as State>::Tangent;
-    /// Whether [`Plant::nominal_derivative`] is [`Plant::derivative`] in this plant's current
-    /// configuration (default `false`).
-    fn has_nominal_derivative(&self) -> bool {
-        false
-    }
-    /// A branch-free form of [`Plant::derivative`], equal to it (bit for bit) wherever
-    /// [`Plant::has_nominal_derivative`] holds: for the quadrotor, the paper's Σ without rotor
-    /// limits, drag or hooks. An integrator that inlines the derivative into its stages checks
-    /// once per step and then inlines this (the default forwards to `derivative`).
-    fn nominal_derivative(
-        &self,
-        t: f64,
-        x: &Self::State,
-        wrench_cmd: &Wrench,
-    ) -> <Self::State as State>::Tangent {
-        self.derivative(t, x, wrench_cmd)
-    }
-    /// The rigid-body part of the state (what full-state feedback measures), borrowed: the
-    /// simulator reads it at every evaluation, and a 144-byte copy is an out-of-line `memcpy`
-    /// call on x86-64.
-    fn rigid_body<'a>(&self, x: &'a Self::State) -> &'a RigidBodyState;
+    /// What the plant puts out at time `t` (s) and state `x` (what a controller measures), by
+    /// value. Must not allocate or panic.
+    fn output(&self, t: f64, x: &Self::State) -> PlantOutput;
     /// What the actuators apply at state `x` for the commanded wrench.
     fn actuation(&self, t: f64, x: &Self::State, wrench_cmd: &Wrench) -> Actuation;
 }
@@ -82,21 +92,8 @@ impl<P: Plant + ?Sized> Plant for &P {
         (**self).derivative(t, x, wrench_cmd)
     }
     #[inline(always)]
-    fn has_nominal_derivative(&self) -> bool {
-        (**self).has_nominal_derivative()
-    }
-    #[inline(always)]
-    fn nominal_derivative(
-        &self,
-        t: f64,
-        x: &Self::State,
-        wrench_cmd: &Wrench,
-    ) -> <Self::State as State>::Tangent {
-        (**self).nominal_derivative(t, x, wrench_cmd)
-    }
-    #[inline(always)]
-    fn rigid_body<'a>(&self, x: &'a Self::State) -> &'a RigidBodyState {
-        (**self).rigid_body(x)
+    fn output(&self, t: f64, x: &Self::State) -> PlantOutput {
+        (**self).output(t, x)
     }
     fn actuation(&self, t: f64, x: &Self::State, wrench_cmd: &Wrench) -> Actuation {
         (**self).actuation(t, x, wrench_cmd)

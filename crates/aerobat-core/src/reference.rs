@@ -97,6 +97,31 @@ impl ReferenceSample {
         }
     }
 
+    /// A sample buffer to sample into ([`Reference::sample_into`]): time 0, every derivative,
+    /// the specific thrust and gravity zero, R_R the identity, order `Full`. It is no
+    /// reference anyone can fly (it is in free fall); a reference overwrites it.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_core::ReferenceSample;
+    /// let buffer = ReferenceSample::zeroed();
+    /// assert!(buffer.is_finite());
+    /// assert_eq!(buffer.specific_thrust, [0.0; 3]);
+    /// ```
+    #[must_use]
+    #[inline]
+    pub fn zeroed() -> Self {
+        Self {
+            t: 0.0,
+            position_derivatives: [Vector3::zeros(); 7],
+            world_from_reference: Rotation3::identity(),
+            omega_derivatives: [Vector3::zeros(); 4],
+            specific_thrust: [0.0; 3],
+            gravity_world: Vector3::zeros(),
+            order: ReferenceOrder::Full,
+        }
+    }
+
     /// r_R, m.
     #[must_use]
     #[inline]
@@ -205,52 +230,77 @@ pub enum ReferenceError {
 /// and must be a function of `t` (and the order) alone: the simulator reuses a sample at an
 /// identical stage time (an RK4 step's two midpoint stages, and its last stage as the next
 /// step's first).
+///
+/// There is one way to sample, [`Reference::sample_into`], which writes into the caller's
+/// buffer (the simulator keeps its samples in a stage cache); [`Reference::sample`] is the
+/// by-value convenience built on it.
+///
+/// # Example
+/// A reference is one method: a hover that climbs at 0.5 m/s.
+/// ```
+/// use aerobat_core::{Reference, ReferenceError, ReferenceOrder, ReferenceSample, standard_gravity};
+/// use nalgebra::Vector3;
+/// struct Climb;
+/// impl Reference for Climb {
+///     fn sample_into(&self, t: f64, _order: ReferenceOrder, out: &mut ReferenceSample)
+///         -> Result<(), ReferenceError> {
+///         *out = ReferenceSample::hover(t, Vector3::new(0.0, 0.0, 0.5 * t), 0.0, standard_gravity());
+///         out.position_derivatives[1].z = 0.5;
+///         Ok(())
+///     }
+/// }
+/// assert_eq!(Climb.sample(2.0)?.position().z, 1.0);
+/// # Ok::<(), ReferenceError>(())
+/// ```
 pub trait Reference {
-    /// The complete reference at time `t` (s), of order [`ReferenceOrder::Full`].
-    fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError>;
-
-    /// The reference at time `t` (s), complete at least up to `order` (the simulator asks for
-    /// the [`Controller::reference_order`](crate::Controller::reference_order) of the law it
-    /// runs). The default returns the full [`Reference::sample`]; references that can stop
-    /// early override it.
+    /// Writes the reference at time `t` (s), complete at least up to `order`, into `out` (the
+    /// simulator asks for the
+    /// [`Controller::reference_order`](crate::Controller::reference_order) of the law it runs;
+    /// a reference may always answer with a higher order, and one that cannot stop early
+    /// ignores `order`). On error `out` is unspecified (possibly partly written) and must not
+    /// be used as a sample.
     ///
     /// # Example
     /// ```
     /// use aerobat_core::{Reference, ReferenceOrder, ReferenceSample, standard_gravity};
     /// use nalgebra::Vector3;
     /// let hover = ReferenceSample::hover(0.0, Vector3::new(0.0, 0.0, 1.0), 0.0, standard_gravity());
-    /// // A reference may answer with more than was asked for: a constant sample has its own order.
-    /// let r = hover.sample_to_order(2.0, ReferenceOrder::Snap)?;
-    /// assert!(r.order >= ReferenceOrder::Snap);
-    /// assert_eq!(r.t, 2.0);
+    /// let mut buffer = ReferenceSample::zeroed();
+    /// // A constant sample answers with its own order, whatever was asked.
+    /// hover.sample_into(2.0, ReferenceOrder::Snap, &mut buffer)?;
+    /// assert!(buffer.order >= ReferenceOrder::Snap);
+    /// assert_eq!(buffer.t, 2.0);
     /// # Ok::<(), aerobat_core::ReferenceError>(())
     /// ```
-    fn sample_to_order(
+    fn sample_into(
         &self,
         t: f64,
         order: ReferenceOrder,
-    ) -> Result<ReferenceSample, ReferenceError> {
-        let _ = order;
-        self.sample(t)
-    }
+        out: &mut ReferenceSample,
+    ) -> Result<(), ReferenceError>;
 
-    /// Writes the reference at time `t` (s), complete at least up to `order`, into `out`: the
-    /// same sample as [`Reference::sample_to_order`] (the default is exactly
-    /// `*out = self.sample_to_order(t, order)?`), for callers that keep a sample buffer — the
-    /// simulator's stage cache. A reference that fills `out` in place saves moving the
-    /// 392-byte sample through a `Result`. On error `out` is unspecified (possibly partly
-    /// written) and must not be used as a sample.
+    /// The complete reference at time `t` (s), of order [`ReferenceOrder::Full`], by value:
+    /// [`Reference::sample_into`] into a [`ReferenceSample::zeroed`] buffer. For callers that
+    /// sample once (a start state, a test); loops keep a buffer and call `sample_into`.
     ///
     /// # Example
     /// ```
-    /// use aerobat_core::{Reference, ReferenceOrder, ReferenceSample, standard_gravity};
+    /// use aerobat_core::{Reference, ReferenceSample, standard_gravity};
     /// use nalgebra::Vector3;
     /// let hover = ReferenceSample::hover(0.0, Vector3::new(0.0, 0.0, 1.0), 0.0, standard_gravity());
-    /// let mut buffer = hover;
-    /// hover.sample_into(2.0, ReferenceOrder::Full, &mut buffer)?;
-    /// assert_eq!(buffer, hover.sample(2.0)?);
+    /// assert_eq!(hover.sample(3.0)?, ReferenceSample { t: 3.0, ..hover });
     /// # Ok::<(), aerobat_core::ReferenceError>(())
     /// ```
+    #[inline]
+    fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
+        let mut out = ReferenceSample::zeroed();
+        self.sample_into(t, ReferenceOrder::Full, &mut out)?;
+        Ok(out)
+    }
+}
+
+/// A reference behind `&` samples exactly as the one it points to.
+impl<R: Reference + ?Sized> Reference for &R {
     #[inline]
     fn sample_into(
         &self,
@@ -258,44 +308,34 @@ pub trait Reference {
         order: ReferenceOrder,
         out: &mut ReferenceSample,
     ) -> Result<(), ReferenceError> {
-        *out = self.sample_to_order(t, order)?;
-        Ok(())
+        (**self).sample_into(t, order, out)
     }
 }
 
-/// `Reference` for pointers to a reference: every method forwards, so a reference behind `&`
-/// or `Box` samples exactly as the one it points to (its overrides included).
-macro_rules! forward_reference {
-    ($($pointer:ty),+) => {$(
-        impl<R: Reference + ?Sized> Reference for $pointer {
-            fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
-                (**self).sample(t)
-            }
-            fn sample_to_order(
-                &self,
-                t: f64,
-                order: ReferenceOrder,
-            ) -> Result<ReferenceSample, ReferenceError> {
-                (**self).sample_to_order(t, order)
-            }
-            fn sample_into(
-                &self,
-                t: f64,
-                order: ReferenceOrder,
-                out: &mut ReferenceSample,
-            ) -> Result<(), ReferenceError> {
-                (**self).sample_into(t, order, out)
-            }
-        }
-    )+};
+/// A boxed reference samples exactly as the one it holds.
+impl<R: Reference + ?Sized> Reference for Box<R> {
+    #[inline]
+    fn sample_into(
+        &self,
+        t: f64,
+        order: ReferenceOrder,
+        out: &mut ReferenceSample,
+    ) -> Result<(), ReferenceError> {
+        (**self).sample_into(t, order, out)
+    }
 }
 
-forward_reference!(&R, Box<R>);
-
 /// A constant sample is a (stationary) reference of its own order (a `Snap` sample answers
-/// [`Reference::sample`] with `Snap`: it has nothing more).
+/// with `Snap` whatever is asked: it has nothing more).
 impl Reference for ReferenceSample {
-    fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
-        Ok(ReferenceSample { t, ..*self })
+    #[inline]
+    fn sample_into(
+        &self,
+        t: f64,
+        _order: ReferenceOrder,
+        out: &mut ReferenceSample,
+    ) -> Result<(), ReferenceError> {
+        *out = ReferenceSample { t, ..*self };
+        Ok(())
     }
 }

@@ -10,7 +10,7 @@
 use std::hint::black_box;
 use std::time::Duration;
 
-use aerobat_core::{Reference, ReferenceOrder, standard_gravity};
+use aerobat_core::{Reference, ReferenceOrder, ReferenceSample, standard_gravity};
 use aerobat_flat::{
     BarrelRoll, Circle, FigureEight, FlatReference, Heading, Hover, Line, MinSnap, PaperCycloid,
     PiecewisePolynomial, PositionTrajectory, TimeAllocation, Waypoint,
@@ -72,9 +72,10 @@ fn bench_sample<T: PositionTrajectory>(
     let (start, end) = reference.time_span();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(17);
     let times: Vec<f64> = (0..POOL).map(|_| rng.random_range(start..end)).collect();
+    let mut r = ReferenceSample::zeroed();
     for &t in &times {
-        let r = reference
-            .sample_to_order(t, order)
+        reference
+            .sample_into(t, order, &mut r)
             .unwrap_or_else(|e| panic!("{name} is regular at t = {t}: {e}"));
         assert!(r.order >= order);
     }
@@ -82,7 +83,9 @@ fn bench_sample<T: PositionTrajectory>(
     group.bench_function(name, |b| {
         b.iter(|| {
             i = (i + 1) & (POOL - 1);
-            reference.sample_to_order(black_box(times[i]), order)
+            let sampled = reference.sample_into(black_box(times[i]), order, &mut r);
+            black_box(&r);
+            sampled
         });
     });
 }

@@ -79,21 +79,6 @@ pub struct FlatReference<T> {
     thresholds: Thresholds,
 }
 
-/// A sample buffer for [`FlatReference::fill`], which overwrites every field (cheap: no
-/// trigonometry, unlike [`ReferenceSample::hover`]).
-#[inline(always)]
-fn blank_sample() -> ReferenceSample {
-    ReferenceSample {
-        t: 0.0,
-        position_derivatives: [Vector3::zeros(); 7],
-        world_from_reference: Rotation3::identity(),
-        omega_derivatives: [Vector3::zeros(); 4],
-        specific_thrust: [0.0; 3],
-        gravity_world: Vector3::zeros(),
-        order: ReferenceOrder::Full,
-    }
-}
-
 /// The thrust axis jet ē_z..ē_z⁽ᴺ⁻¹⁾ and the jet of ‖a‖ for a = r̈ − g, or the free-fall error.
 #[inline(always)]
 pub(crate) fn thrust_axis<const N: usize>(
@@ -279,7 +264,7 @@ impl<T: PositionTrajectory> FlatReference<T> {
         t: f64,
         order: ReferenceOrder,
     ) -> Result<FlatSample, ReferenceError> {
-        let mut reference = blank_sample();
+        let mut reference = ReferenceSample::zeroed();
         let (free_fall_margin, heading_margin) = self.fill(t, order, &mut reference)?;
         Ok(FlatSample {
             reference,
@@ -401,23 +386,7 @@ impl<T: PositionTrajectory> FlatReference<T> {
 }
 
 impl<T: PositionTrajectory> Reference for FlatReference<T> {
-    #[inline]
-    fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
-        self.sample_to_order(t, ReferenceOrder::Full)
-    }
-
-    #[inline]
-    fn sample_to_order(
-        &self,
-        t: f64,
-        order: ReferenceOrder,
-    ) -> Result<ReferenceSample, ReferenceError> {
-        let mut reference = blank_sample();
-        self.fill(t, order, &mut reference)?;
-        Ok(reference)
-    }
-
-    /// Fills `out` in place: no copy of the sample.
+    /// Fills `out` in place, every field (no copy of the sample).
     #[inline]
     fn sample_into(
         &self,

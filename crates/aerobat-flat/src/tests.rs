@@ -1336,9 +1336,7 @@ fn check_against_oracle<T: PositionTrajectory + Clone>(
             "specific thrust",
             t,
         );
-        let snap = reference
-            .sample_to_order(t, ReferenceOrder::Snap)
-            .expect("regular");
+        let snap = sample_to(&reference, t, ReferenceOrder::Snap).expect("regular");
         assert_eq!(
             (fast.order, snap.order),
             (ReferenceOrder::Full, ReferenceOrder::Snap)
@@ -1397,9 +1395,7 @@ fn minimal_rotation_snap_samples_agree_with_full_ones() {
     for i in 0..=50 {
         let t = t0 + (t1 - t0) * f64::from(i) / 50.0;
         let full = reference.sample(t).expect("regular");
-        let snap = reference
-            .sample_to_order(t, ReferenceOrder::Snap)
-            .expect("regular");
+        let snap = sample_to(&reference, t, ReferenceOrder::Snap).expect("regular");
         assert_eq!(snap.order, ReferenceOrder::Snap);
         assert_eq!(snap.position_derivatives, full.position_derivatives);
         assert_eq!(
@@ -1417,7 +1413,7 @@ fn minimal_rotation_snap_samples_agree_with_full_ones() {
 }
 
 /// `sample_into` writes every field: into a buffer full of NaN it gives the same sample as
-/// `sample_to_order`, bit for bit, for each heading strategy and order; a non-finite time is
+/// into a zeroed buffer, bit for bit, for each heading strategy and order; a non-finite time is
 /// the typed error.
 #[test]
 fn sample_into_fills_every_field_in_place() {
@@ -1447,7 +1443,7 @@ fn sample_into_fills_every_field_in_place() {
         for order in [ReferenceOrder::Snap, ReferenceOrder::Full] {
             for i in 0..=20 {
                 let t = t0 + (t1 - t0) * f64::from(i) / 20.0;
-                let expected = reference.sample_to_order(t, order).expect("regular");
+                let expected = sample_to(&reference, t, order).expect("regular");
                 let mut out = poisoned();
                 reference.sample_into(t, order, &mut out).expect("regular");
                 assert!(out.is_finite(), "{heading:?} {order:?} t = {t}");
@@ -1471,4 +1467,15 @@ fn sample_into_fills_every_field_in_place() {
             ));
         }
     }
+}
+
+/// The sample at `t` to `order`, by value: [`Reference::sample_into`] into a zeroed buffer.
+fn sample_to(
+    reference: &impl Reference,
+    t: f64,
+    order: ReferenceOrder,
+) -> Result<ReferenceSample, ReferenceError> {
+    let mut out = ReferenceSample::zeroed();
+    reference.sample_into(t, order, &mut out)?;
+    Ok(out)
 }

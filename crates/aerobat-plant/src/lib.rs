@@ -20,8 +20,8 @@ mod wind;
 pub use allocation::{Allocation, Layout, RotorGeometry, Spin};
 pub use mixer::{Mix, Mixer, RotorLimits, SaturationPolicy, SaturationStage};
 pub use quadrotor::{
-    ExternalWrench, ExternalWrenchFn, LaggedQuadrotor, LaggedState, MotorLag, Quadrotor,
-    QuadrotorParams, VehicleSpec,
+    ExternalWrench, ExternalWrenchFn, IdealQuadrotor, LaggedQuadrotor, LaggedState, MotorLag,
+    Quadrotor, QuadrotorParams, VehicleSpec,
 };
 pub use wind::{DrydenParams, Turbulence, Wind};
 

@@ -1,7 +1,8 @@
 //! The vehicle: validated quadrotor parameters (mass properties, mixer, body drag), the plant
-//! [`Quadrotor`] whose state is the rigid body (the paper's Σ when all extras are off), and
-//! [`LaggedQuadrotor`], the same vehicle whose rotor forces follow their commands with a
-//! first-order lag and are plant states.
+//! [`Quadrotor`] whose state is the rigid body, [`IdealQuadrotor`], the paper's Σ as its own
+//! plant (what a `Quadrotor` without rotor limits, drag and hook is, integrated without the
+//! branches for them), and [`LaggedQuadrotor`], the vehicle whose rotor forces follow their
+//! commands with a first-order lag and are plant states.
 //!
 //! Dynamics (world z up, Ṙ = R·hat(ω)):
 //! m v̇ = m g + R e_z f − R D Rᵀ (v − v_wind(t)) + F_ext,   ṙ = v,
@@ -13,7 +14,8 @@
 use std::sync::Arc;
 
 use aerobat_core::{
-    Actuation, Plant, RigidBodyParams, RigidBodyState, RigidBodyTangent, Wrench, standard_gravity,
+    Actuation, Plant, PlantOutput, RigidBodyParams, RigidBodyState, RigidBodyTangent, Wrench,
+    standard_gravity,
 };
 use nalgebra::{Matrix3, Vector3, Vector4};
 
@@ -276,7 +278,9 @@ impl MotorLag {
 }
 
 /// The quadrotor plant with instantaneous rotors; state = the rigid body. With the defaults
-/// (unlimited rotors, no drag, calm, no hook, standard gravity) it is exactly the paper's Σ.
+/// (unlimited rotors, no drag, calm, no hook, standard gravity) it is exactly the paper's Σ
+/// ([`Quadrotor::is_ideal`]); [`Quadrotor::ideal`] then gives the same plant as an
+/// [`IdealQuadrotor`], which integrates Σ's equations without the branches for the extras.
 ///
 /// # Example
 /// ```
@@ -324,6 +328,49 @@ impl Quadrotor {
             wind: Wind::calm(),
             external: None,
         }
+    }
+
+    /// The paper's Σ: unlimited rotors (the command is the applied wrench), no body drag (so
+    /// the wind does not act) and no external hook. Gravity may be any vector.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_plant::{ExternalWrench, Quadrotor, QuadrotorParams};
+    /// assert!(Quadrotor::reference().is_ideal());
+    /// let dragged = Quadrotor::new(QuadrotorParams::reference().with_body_drag([0.1; 3])?);
+    /// assert!(!dragged.is_ideal());
+    /// let hooked = Quadrotor::reference().with_external_wrench(|_, _| ExternalWrench::default());
+    /// assert!(!hooked.is_ideal());
+    /// # Ok::<(), aerobat_plant::PlantError>(())
+    /// ```
+    #[must_use]
+    pub fn is_ideal(&self) -> bool {
+        let drag = &self.params.body_drag;
+        self.external.is_none()
+            && drag.x == 0.0
+            && drag.y == 0.0
+            && drag.z == 0.0
+            && self.params.mixer.limits().is_unlimited()
+    }
+
+    /// This plant as an [`IdealQuadrotor`] (same mass properties, allocation and gravity), when
+    /// it [is ideal](Quadrotor::is_ideal): the variant to build for a flight of the paper's Σ.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_plant::{ExternalWrench, Quadrotor};
+    /// let sigma = Quadrotor::reference().ideal().expect("the reference vehicle is Σ");
+    /// assert_eq!(sigma.rigid_body().mass(), 0.8);
+    /// let hooked = Quadrotor::reference().with_external_wrench(|_, _| ExternalWrench::default());
+    /// assert!(hooked.ideal().is_none());
+    /// ```
+    #[must_use]
+    pub fn ideal(&self) -> Option<IdealQuadrotor> {
+        self.is_ideal().then(|| IdealQuadrotor {
+            rigid_body: self.params.rigid_body,
+            mixer: self.params.mixer.clone(),
+            gravity_world: self.gravity_world,
+        })
     }
 
     /// The reference vehicle ([`QuadrotorParams::reference`]) as the paper's Σ.
@@ -488,66 +535,33 @@ impl Quadrotor {
             force_world += e.force_world;
             torque_body += e.torque_body;
         }
-        self.tangent_under(x, &force_world, &torque_body)
+        tangent_under(
+            &self.params.rigid_body,
+            &self.gravity_world,
+            x,
+            &force_world,
+            &torque_body,
+        )
     }
 }
 
-impl Quadrotor {
-    /// ẋ of the rigid body under the total force (world) and torque (body) on it:
-    /// m v̇ = m g + F, Θ ω̇ = τ − ω × Θω.
-    #[inline(always)]
-    fn tangent_under(
-        &self,
-        x: &RigidBodyState,
-        force_world: &Vector3<f64>,
-        torque_body: &Vector3<f64>,
-    ) -> RigidBodyTangent {
-        let rigid_body = &self.params.rigid_body;
-        let omega = &x.omega_body;
-        let gyroscopic = omega.cross(&rigid_body.inertia_times(omega));
-        RigidBodyTangent {
-            velocity_world: x.velocity_world,
-            acceleration_world: self.gravity_world + force_world / rigid_body.mass(),
-            omega_body: *omega,
-            angular_acceleration_body: rigid_body
-                .inertia_inverse_times(&(torque_body - gyroscopic)),
-        }
-    }
-
-    /// The paper's Σ: unlimited rotors (the command is the applied wrench), no body drag (so
-    /// the wind does not act) and no external hook.
-    #[inline(always)]
-    fn is_ideal(&self) -> bool {
-        let drag = &self.params.body_drag;
-        self.external.is_none()
-            && drag.x == 0.0
-            && drag.y == 0.0
-            && drag.z == 0.0
-            && self.params.mixer.limits().is_unlimited()
-    }
-
-    /// [`Quadrotor::rigid_body_derivative`] of the ideal plant, without its branches (so bit for
-    /// bit the same): the force is R e_z f, the torque τ.
-    #[inline(always)]
-    fn ideal_derivative(&self, x: &RigidBodyState, wrench: &Wrench) -> RigidBodyTangent {
-        let force_world = x.world_from_body.matrix().column(2) * wrench.thrust;
-        self.tangent_under(x, &force_world, &wrench.torque_body)
-    }
-
-    /// The derivative under the mixer's applied wrench, with drag, wind and the hook.
-    #[inline(never)]
-    fn general_derivative(
-        &self,
-        t: f64,
-        x: &RigidBodyState,
-        wrench_cmd: &Wrench,
-    ) -> RigidBodyTangent {
-        if self.params.mixer.limits().is_unlimited() {
-            self.rigid_body_derivative(t, x, wrench_cmd)
-        } else {
-            let applied = self.mix(wrench_cmd).actuation.wrench;
-            self.rigid_body_derivative(t, x, &applied)
-        }
+/// ẋ of a rigid body with `params` in `gravity_world` under the total force (world) and torque
+/// (body) on it: m v̇ = m g + F, Θ ω̇ = τ − ω × Θω.
+#[inline(always)]
+fn tangent_under(
+    params: &RigidBodyParams,
+    gravity_world: &Vector3<f64>,
+    x: &RigidBodyState,
+    force_world: &Vector3<f64>,
+    torque_body: &Vector3<f64>,
+) -> RigidBodyTangent {
+    let omega = &x.omega_body;
+    let gyroscopic = omega.cross(&params.inertia_times(omega));
+    RigidBodyTangent {
+        velocity_world: x.velocity_world,
+        acceleration_world: gravity_world + force_world / params.mass(),
+        omega_body: *omega,
+        angular_acceleration_body: params.inertia_inverse_times(&(torque_body - gyroscopic)),
     }
 }
 
@@ -559,40 +573,162 @@ impl Plant for Quadrotor {
     }
 
     /// Σ under the wrench the rotors produce: the command itself when the rotors are
-    /// unlimited (no allocation is computed), else the mixed wrench.
-    #[inline(always)]
+    /// unlimited (no allocation is computed), else the mixed wrench; with drag, wind and the
+    /// hook ([`Quadrotor::rigid_body_derivative`]).
+    #[inline]
     fn derivative(&self, t: f64, x: &RigidBodyState, wrench_cmd: &Wrench) -> RigidBodyTangent {
-        if self.is_ideal() {
-            self.ideal_derivative(x, wrench_cmd)
+        if self.params.mixer.limits().is_unlimited() {
+            self.rigid_body_derivative(t, x, wrench_cmd)
         } else {
-            self.general_derivative(t, x, wrench_cmd)
+            let applied = self.mix(wrench_cmd).actuation.wrench;
+            self.rigid_body_derivative(t, x, &applied)
         }
     }
 
-    /// The paper's Σ: unlimited rotors, no body drag, no external hook.
+    /// The rigid-body state itself (full-state feedback).
     #[inline(always)]
-    fn has_nominal_derivative(&self) -> bool {
-        self.is_ideal()
-    }
-
-    /// Σ's equations alone (no branch): m v̇ = m g + R e_z f, Θ ω̇ = τ − ω × Θω.
-    #[inline(always)]
-    fn nominal_derivative(
-        &self,
-        _t: f64,
-        x: &RigidBodyState,
-        wrench_cmd: &Wrench,
-    ) -> RigidBodyTangent {
-        self.ideal_derivative(x, wrench_cmd)
-    }
-
-    #[inline(always)]
-    fn rigid_body<'a>(&self, x: &'a RigidBodyState) -> &'a RigidBodyState {
-        x
+    fn output(&self, _t: f64, x: &RigidBodyState) -> PlantOutput {
+        PlantOutput::full_state(*x)
     }
 
     fn actuation(&self, _t: f64, _x: &RigidBodyState, wrench_cmd: &Wrench) -> Actuation {
         self.mix(wrench_cmd).actuation
+    }
+}
+
+/// The paper's Σ as its own plant: the rigid body under the commanded wrench itself (unlimited
+/// rotors), no drag, no hook — m v̇ = m g + R e_z f, Ṙ = R·hat(ω), Θ ω̇ + ω × Θω = τ. Its
+/// derivative is those equations alone, with no branch, so an integrator that inlines it into
+/// its stages keeps every value in registers. It gives the same numbers, bit for bit, as the
+/// [`Quadrotor`] it comes from ([`Quadrotor::ideal`]); the allocation only reports rotor
+/// forces.
+///
+/// # Example
+/// ```
+/// use aerobat_core::{Plant, RigidBodyState, Wrench};
+/// use aerobat_plant::{IdealQuadrotor, Quadrotor};
+/// use nalgebra::Vector3;
+/// let sigma = IdealQuadrotor::reference();
+/// let x = RigidBodyState::at_rest(Vector3::zeros());
+/// let hover = Wrench::thrust_only(0.8 * 9.81);
+/// assert!(sigma.derivative(0.0, &x, &hover).acceleration_world.norm() < 1e-14);
+/// assert_eq!(
+///     sigma.derivative(0.0, &x, &Wrench::thrust_only(10.0)),
+///     Quadrotor::reference().derivative(0.0, &x, &Wrench::thrust_only(10.0)),
+/// );
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct IdealQuadrotor {
+    rigid_body: RigidBodyParams,
+    /// Unlimited: the allocation, for the rotor forces of [`Plant::actuation`].
+    mixer: Mixer,
+    gravity_world: Vector3<f64>,
+}
+
+impl IdealQuadrotor {
+    /// Σ for `rigid_body` with rotors placed by `allocation`, in standard gravity.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_core::RigidBodyParams;
+    /// use aerobat_plant::{Allocation, IdealQuadrotor};
+    /// let sigma = IdealQuadrotor::new(
+    ///     RigidBodyParams::diagonal(1.2, [0.01, 0.012, 0.02])?,
+    ///     Allocation::x(0.2, 0.015)?,
+    /// );
+    /// assert_eq!(sigma.gravity_world().z, -9.81);
+    /// # Ok::<(), aerobat_plant::PlantError>(())
+    /// ```
+    #[must_use]
+    pub fn new(rigid_body: RigidBodyParams, allocation: Allocation) -> Self {
+        Self {
+            rigid_body,
+            mixer: Mixer::unlimited(allocation),
+            gravity_world: standard_gravity(),
+        }
+    }
+
+    /// The reference vehicle ([`QuadrotorParams::reference`]) as Σ.
+    ///
+    /// # Example
+    /// ```
+    /// assert_eq!(aerobat_plant::IdealQuadrotor::reference().rigid_body().mass(), 0.8);
+    /// ```
+    #[must_use]
+    pub fn reference() -> Self {
+        let params = QuadrotorParams::reference();
+        Self::new(params.rigid_body, *params.allocation())
+    }
+
+    /// The same plant with another gravity vector (world coordinates, m/s², finite).
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_plant::{IdealQuadrotor, PlantError};
+    /// use nalgebra::Vector3;
+    /// assert!(matches!(
+    ///     IdealQuadrotor::reference().with_gravity(Vector3::new(0.0, f64::NAN, -9.81)),
+    ///     Err(PlantError::NonFinite { name: "gravity_world" })
+    /// ));
+    /// ```
+    pub fn with_gravity(mut self, gravity_world: Vector3<f64>) -> Result<Self, PlantError> {
+        if !gravity_world.iter().all(|c| c.is_finite()) {
+            return Err(PlantError::NonFinite {
+                name: "gravity_world",
+            });
+        }
+        self.gravity_world = gravity_world;
+        Ok(self)
+    }
+
+    /// Mass properties.
+    #[must_use]
+    pub fn rigid_body(&self) -> &RigidBodyParams {
+        &self.rigid_body
+    }
+
+    /// The allocation (the rotors are unlimited).
+    #[must_use]
+    pub fn allocation(&self) -> &Allocation {
+        self.mixer.allocation()
+    }
+
+    /// Gravity, world coordinates, m/s².
+    #[must_use]
+    pub fn gravity_world(&self) -> &Vector3<f64> {
+        &self.gravity_world
+    }
+}
+
+impl Plant for IdealQuadrotor {
+    type State = RigidBodyState;
+
+    fn initial_state(&self, rigid_body: &RigidBodyState, _wrench_cmd: &Wrench) -> RigidBodyState {
+        *rigid_body
+    }
+
+    /// Σ's equations, branch-free and inlined.
+    #[inline(always)]
+    fn derivative(&self, _t: f64, x: &RigidBodyState, wrench_cmd: &Wrench) -> RigidBodyTangent {
+        let force_world = x.world_from_body.matrix().column(2) * wrench_cmd.thrust;
+        tangent_under(
+            &self.rigid_body,
+            &self.gravity_world,
+            x,
+            &force_world,
+            &wrench_cmd.torque_body,
+        )
+    }
+
+    /// The rigid-body state itself (full-state feedback).
+    #[inline(always)]
+    fn output(&self, _t: f64, x: &RigidBodyState) -> PlantOutput {
+        PlantOutput::full_state(*x)
+    }
+
+    /// The command itself, with the rotor forces of the exact allocation.
+    fn actuation(&self, _t: f64, _x: &RigidBodyState, wrench_cmd: &Wrench) -> Actuation {
+        self.mixer.mix(wrench_cmd).actuation
     }
 }
 
@@ -686,9 +822,10 @@ impl Plant for LaggedQuadrotor {
         )
     }
 
+    /// The rigid-body part of the state (the rotor forces are not measured).
     #[inline(always)]
-    fn rigid_body<'a>(&self, x: &'a LaggedState) -> &'a RigidBodyState {
-        &x.0
+    fn output(&self, _t: f64, x: &LaggedState) -> PlantOutput {
+        PlantOutput::full_state(x.0)
     }
 
     /// The rotor forces of the state (clamped into the limits), their wrench, and the

@@ -312,7 +312,7 @@ fn derivative_satisfies_the_equations_of_sigma() {
             plant.params().allocation().forces_from_wrench(&w)
         );
         assert_eq!(act.saturation, 0.0);
-        assert_eq!(*plant.rigid_body(&x), x);
+        assert_eq!(plant.output(0.0, &x).rigid_body, x);
         assert_eq!(plant.initial_state(&x, &w), x);
     }
 }
@@ -377,7 +377,7 @@ fn motor_lag_is_a_first_order_step_response() {
     let act = plant.actuation(t, &x, &step);
     assert_eq!(act.rotor_forces, [x.1[0], x.1[1], x.1[2], x.1[3]]);
     assert_relative_eq!(act.wrench.thrust, x.1.sum(), epsilon = 1e-13);
-    assert_eq!(*plant.rigid_body(&x), x.0);
+    assert_eq!(plant.output(0.0, &x).rigid_body, x.0);
 }
 
 #[test]

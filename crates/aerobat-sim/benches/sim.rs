@@ -22,7 +22,7 @@ use aerobat_control::{
     EulerCascade, EulerGains, InertialQuasiStatic, LeeController, LeeGains, QuasiStaticGains,
 };
 use aerobat_core::{Controller, Plant, RigidBodyState, Wrench};
-use aerobat_plant::Quadrotor;
+use aerobat_plant::IdealQuadrotor;
 use aerobat_sim::{Campaign, CsvTraceWriter, Integrator, SimConfig, Simulation, rk4_step};
 use criterion::{
     BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
@@ -45,7 +45,7 @@ fn sampled(duration: f64) -> SimConfig {
 /// `Integrator::step_held` the sampled-data loop uses (the plant's nominal derivative inlined
 /// into the stages).
 fn bench_rk4(c: &mut Criterion) {
-    let plant = Quadrotor::reference();
+    let plant = IdealQuadrotor::reference();
     let wrench = Wrench::new(0.8 * 9.81, Vector3::new(1e-3, -2e-3, 5e-4));
     let x = RigidBodyState::new(
         Vector3::new(1.0, 0.0, 1.0),
@@ -73,7 +73,7 @@ where
     C: Controller + Clone + Sync,
     C::State: Send,
 {
-    let plant = Quadrotor::reference();
+    let plant = IdealQuadrotor::reference();
     let reference = circle();
 
     // Sampled-data step: the state advances along the flight from one iteration to the next.
@@ -127,7 +127,7 @@ where
             std::env::temp_dir().join(format!("aerobat-bench-{name}-{}.csv", std::process::id()));
         let flight = || {
             let sim = Simulation::new(
-                Quadrotor::reference(),
+                IdealQuadrotor::reference(),
                 controller.clone(),
                 circle(),
                 start(),
@@ -169,7 +169,7 @@ where
     C::State: Send,
 {
     const RUNS: usize = 1000;
-    let plant = Quadrotor::reference();
+    let plant = IdealQuadrotor::reference();
     let reference = circle();
     let run = |_: usize, rng: &mut rand_xoshiro::Xoshiro256PlusPlus| {
         let offset = Vector3::new(
@@ -219,7 +219,7 @@ where
 fn bench_controllers(c: &mut Criterion) {
     bench_closed_loop(c, "dynamic", &dynamic());
     bench_closed_loop(c, "quasi_static", &quasi_static());
-    let params = *Quadrotor::reference().params().rigid_body();
+    let params = *IdealQuadrotor::reference().rigid_body();
     bench_closed_loop(c, "lee", &LeeController::new(params, LeeGains::default()));
     bench_closed_loop(
         c,

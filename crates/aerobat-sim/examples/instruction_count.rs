@@ -1,6 +1,6 @@
 //! A deterministic cost probe for the closed loop, for use under valgrind where wall-clock
 //! benchmarks are too noisy to compare two builds: `instruction_count <law> <loop> <steps>` flies
-//! the `sim` bench's scenario (reference vehicle, 1 m circle at 0.2 Hz, fixed heading, from rest)
+//! the `sim` bench's scenario (reference vehicle as the paper's Σ, 1 m circle at 0.2 Hz, fixed heading, from rest)
 //! with `<law>` = `dynamic` | `quasi-static` for `<steps>` steps of 1 ms, as the bench's bare
 //! sampled-data step (`step`: reference sample, one evaluation, RKMK4), as its bare
 //! continuous-time step (`continuous`: the law at each of the four stages, two reference samples)
@@ -20,7 +20,7 @@ use std::hint::black_box;
 use std::process::ExitCode;
 
 use aerobat_core::Controller;
-use aerobat_plant::Quadrotor;
+use aerobat_plant::IdealQuadrotor;
 use aerobat_sim::{SimConfig, Simulation};
 
 #[path = "../benches/support/scenario.rs"]
@@ -38,7 +38,7 @@ enum Kind {
 }
 
 fn fly<C: Controller + Clone>(law: C, kind: Kind, steps: u32) {
-    let plant = Quadrotor::reference();
+    let plant = IdealQuadrotor::reference();
     let reference = circle();
     match kind {
         Kind::Flight | Kind::ContinuousFlight => {

@@ -14,7 +14,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use aerobat_core::Controller;
-use aerobat_plant::Quadrotor;
+use aerobat_plant::IdealQuadrotor;
 
 // The continuous-time loop of the shared scenario is not timed here.
 #[allow(dead_code)]
@@ -27,7 +27,7 @@ const STEPS_PER_CHUNK: u32 = 100_000;
 
 /// Prints one line per chunk and the spread, in ns per step.
 fn probe<C: Controller>(law: C, chunks: u32) {
-    let plant = Quadrotor::reference();
+    let plant = IdealQuadrotor::reference();
     let reference = circle();
     let mut sampled_loop = SampledLoop::new(&law, &reference);
     let mut per_step = Vec::with_capacity(chunks as usize);

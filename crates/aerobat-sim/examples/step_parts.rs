@@ -15,7 +15,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use aerobat_core::{Controller, Plant, Reference, ReferenceSample};
-use aerobat_plant::Quadrotor;
+use aerobat_plant::IdealQuadrotor;
 use aerobat_sim::Integrator;
 
 // The continuous-time loop of the shared scenario is not timed here.
@@ -40,13 +40,15 @@ fn time_per_step(mut step: impl FnMut()) -> f64 {
 
 /// Prints one line per round and the medians, in ns per step.
 fn probe<C: Controller>(law: C, rounds: u32) {
-    let plant = Quadrotor::reference();
+    let plant = IdealQuadrotor::reference();
     let reference = circle();
     let order = law.reference_order();
     let sample_at = |k: usize| {
+        let mut r = ReferenceSample::zeroed();
         reference
-            .sample_to_order(k as f64 * DT, order)
-            .expect("regular reference")
+            .sample_into(k as f64 * DT, order, &mut r)
+            .expect("regular reference");
+        r
     };
     let table: Vec<ReferenceSample> = (0..PERIOD_STEPS).map(sample_at).collect();
     let mut sampled_loop = SampledLoop::new(&law, &reference);
@@ -62,7 +64,7 @@ fn probe<C: Controller>(law: C, rounds: u32) {
             let r = &table[k % PERIOD_STEPS];
             let t = k as f64 * DT;
             let out = law
-                .evaluate(t, plant.rigid_body(&x), &z, r)
+                .evaluate(t, &plant.output(t, &x).rigid_body, &z, r)
                 .expect("regular evaluation");
             x = Integrator::Rk4.step_held(&plant, &x, t, DT, &out.wrench);
             z = law.advance_held(&z, &out, DT);

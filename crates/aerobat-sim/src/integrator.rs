@@ -52,21 +52,17 @@ impl<S: State, E, F: FnMut(f64, &S) -> Result<S::Tangent, E>> VectorField<S> for
 }
 
 /// A plant under a held wrench command, as a [`VectorField`] (never fails): its
-/// [`Plant::nominal_derivative`] when `NOMINAL`, else its [`Plant::derivative`].
-pub(crate) struct Held<'a, P, const NOMINAL: bool> {
+/// [`Plant::derivative`].
+pub(crate) struct Held<'a, P> {
     pub(crate) plant: &'a P,
     pub(crate) wrench: &'a Wrench,
 }
 
-impl<P: Plant, const NOMINAL: bool> VectorField<P::State> for Held<'_, P, NOMINAL> {
+impl<P: Plant> VectorField<P::State> for Held<'_, P> {
     type Error = Infallible;
     #[inline(always)]
     fn eval(&mut self, t: f64, x: &P::State) -> Result<<P::State as State>::Tangent, Infallible> {
-        Ok(if NOMINAL {
-            self.plant.nominal_derivative(t, x, self.wrench)
-        } else {
-            self.plant.derivative(t, x, self.wrench)
-        })
+        Ok(self.plant.derivative(t, x, self.wrench))
     }
 }
 
@@ -185,12 +181,7 @@ impl Integrator {
         wrench_cmd: &Wrench,
     ) -> P::State {
         let wrench = wrench_cmd;
-        // One check per step, then a branch-free derivative at every stage where the plant has one.
-        if plant.has_nominal_derivative() {
-            self.step_field(x, t, h, &mut Held::<P, true> { plant, wrench })
-        } else {
-            self.step_field(x, t, h, &mut Held::<P, false> { plant, wrench })
-        }
+        self.step_field(x, t, h, &mut Held { plant, wrench })
     }
 
     /// One step of an infallible vector field.

@@ -3,7 +3,7 @@
 //!
 //! **Continuous-time feedback** (`control_period = None`): the plant state x and the controller
 //! state z advance together as the one state (x, z); at every RK stage the simulator samples the
-//! reference, evaluates the controller on `plant.rigid_body(x)` and takes ẋ from
+//! reference, evaluates the controller on the rigid-body state of `plant.output(t, x)` and takes ẋ from
 //! `plant.derivative` with the commanded wrench and ż from the controller. The row at t_k uses
 //! the evaluation of the first stage of the step from t_k (no extra controller call), the final
 //! row one extra evaluation.
@@ -98,7 +98,7 @@ impl RunReport {
 ///             angular_acceleration_body: Vector3::zeros(),
 ///         }
 ///     }
-///     fn rigid_body<'a>(&self, x: &'a RigidBodyState) -> &'a RigidBodyState { x }
+///     fn output(&self, _t: f64, x: &RigidBodyState) -> PlantOutput { PlantOutput::full_state(*x) }
 ///     fn actuation(&self, _t: f64, _x: &RigidBodyState, w: &Wrench) -> Actuation {
 ///         Actuation { wrench: *w, rotor_forces: [w.thrust / 4.0; 4], saturation: 0.0 }
 ///     }
@@ -206,7 +206,7 @@ impl MarginWatch {
 /// share t + h/2, and a step's last stage time t + h is the next step's t (h = t_{k+1} − t_k
 /// is exact by Sterbenz's lemma for t_k ≥ 0, so t_k + h = t_{k+1}): the continuous-time loop
 /// samples the reference twice per step instead of four times. A miss replaces the older
-/// entry. Relies on [`Reference::sample_to_order`] being a function of t alone.
+/// entry. Relies on [`Reference::sample_into`] being a function of t alone.
 struct SampleCache {
     /// (bits of the stage time, sample); `EMPTY` never equals a finite time's bits.
     entries: [(u64, ReferenceSample); 2],
@@ -302,7 +302,8 @@ impl<S: TraceSink> Recorder<S> {
         wrench: &Wrench,
         diagnostics: &Diagnostics,
     ) -> Result<(), SimError> {
-        let rb = plant.rigid_body(x);
+        let output = plant.output(t, x);
+        let rb = &output.rigid_body;
         let actuation = plant.actuation(t, x, wrench);
         // The state, the reference and the wrench were checked where they arose.
         if !actuation_and_diagnostics_finite(&actuation, diagnostics) {
@@ -437,25 +438,14 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
         (rows, report)
     }
 
-    /// The reference at `stage_t`, to the order the controller needs.
+    /// The reference at `stage_t`, to the order the controller needs, written into `out`
+    /// ([`Reference::sample_into`]); `out` is not a sample on error.
     ///
     /// The simulator checks what it reads itself (r_R and R_R, for rows and metrics). The rest
     /// of the sample is the controller's input: the laws check it
     /// ([`ControlError::NonFinite`](aerobat_core::ControlError::NonFinite) names the
     /// reference), and the simulator checks every command a controller returns, so a
     /// non-finite derivative cannot reach the plant or a row either way.
-    #[inline]
-    fn sample(&self, t: f64, stage_t: f64) -> Result<ReferenceSample, SimError> {
-        let r = self
-            .reference
-            .sample_to_order(stage_t, self.controller.reference_order())
-            .map_err(|source| SimError::Reference { t, stage_t, source })?;
-        check_read_entries(t, stage_t, &r)?;
-        Ok(r)
-    }
-
-    /// [`Simulation::sample`] written into `out` ([`Reference::sample_into`]: no copy of the
-    /// sample); `out` is not a sample on error.
     fn sample_into(&self, t: f64, stage_t: f64, out: &mut ReferenceSample) -> Result<(), SimError> {
         self.reference
             .sample_into(stage_t, self.controller.reference_order(), out)
@@ -524,8 +514,8 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
     ) -> Result<Evaluation<LoopTangent<P, C>>, SimError> {
         let (x, z) = state;
         let r = cache.get(stage_t, |out| self.sample_into(t, stage_t, out))?;
-        let rb = self.plant.rigid_body(x);
-        let out = self.control(t, stage_t, rb, z, r)?;
+        let measured = self.plant.output(stage_t, x);
+        let out = self.control(t, stage_t, &measured.rigid_body, z, r)?;
         watch.check(t, stage_t, &out.diagnostics)?;
         let dx = self.plant_derivative(t, stage_t, x, &out.wrench)?;
         Ok(Evaluation {
@@ -538,7 +528,8 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
     /// The initial plant and controller states and the first output.
     fn start(&self) -> Result<Start<P, C>, SimError> {
         let t0 = self.config.t0;
-        let r0 = self.sample(t0, t0)?;
+        let mut r0 = ReferenceSample::zeroed();
+        self.sample_into(t0, t0, &mut r0)?;
         let rb0 = &self.initial_rigid_body;
         let z0 = match &self.initial_controller_state {
             Some(z0) => z0.clone(),
@@ -653,16 +644,12 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
                 until_control - 1
             };
             if control_instant {
-                let truth = self.plant.rigid_body(&x);
-                let noisy;
-                let measured = match &self.config.noise {
-                    Some(noise) => {
-                        noisy = crate::random::measure(truth, noise, &mut rng);
-                        &noisy
-                    }
-                    None => truth,
-                };
-                let out = self.control(t, t, measured, &z, &r)?;
+                let mut measured = self.plant.output(t, &x);
+                if let Some(noise) = &self.config.noise {
+                    measured.rigid_body =
+                        crate::random::measure(&measured.rigid_body, noise, &mut rng);
+                }
+                let out = self.control(t, t, &measured.rigid_body, &z, &r)?;
                 watch.check(t, t, &out.diagnostics)?;
                 watch.advance(t, &out.diagnostics);
                 delay_line[slot] = out.wrench;

@@ -1,10 +1,10 @@
 //! `Integrator::step_held` against the closure form it replaces in the sampled-data loop: the
-//! same state, bit for bit, for the quadrotor in each configuration (the paper's Σ, which takes
-//! the plant's branch-free nominal derivative, and with drag in wind, rotor limits, an external
-//! hook or motor lag, which do not), for both integrators, over seeded states and commands.
+//! same state, bit for bit, for the quadrotor in each configuration (the paper's Σ, as a
+//! `Quadrotor` and as the branch-free `IdealQuadrotor`, and with drag in wind, rotor limits, an
+//! external hook or motor lag), for both integrators, over seeded states and commands.
 
 use aerobat_core::{Plant, RigidBodyState, State, Wrench};
-use aerobat_plant::{MotorLag, Quadrotor, RotorLimits, SaturationPolicy, Wind};
+use aerobat_plant::{IdealQuadrotor, MotorLag, Quadrotor, RotorLimits, SaturationPolicy, Wind};
 use aerobat_sim::Integrator;
 use nalgebra::{Rotation3, Vector3};
 
@@ -70,9 +70,11 @@ where
 #[test]
 fn the_held_step_is_the_closure_step_for_every_plant_configuration() {
     let sigma = Quadrotor::reference();
-    assert!(sigma.has_nominal_derivative());
+    assert!(sigma.is_ideal());
     check("Σ", &sigma, |x| *x);
     check("Σ by reference", &&sigma, |x| *x);
+    let ideal = sigma.ideal().expect("the reference vehicle is Σ");
+    check("Σ as IdealQuadrotor", &ideal, |x| *x);
 
     let params = Quadrotor::reference()
         .params()
@@ -88,7 +90,7 @@ fn the_held_step_is_the_closure_step_for_every_plant_configuration() {
         )
         .expect("gust"),
     );
-    assert!(!drag.has_nominal_derivative());
+    assert!(!drag.is_ideal());
     check("drag in gusty wind", &drag, |x| *x);
 
     let mixer = aerobat_plant::Mixer::new(
@@ -98,7 +100,7 @@ fn the_held_step_is_the_closure_step_for_every_plant_configuration() {
     )
     .expect("mixer");
     let limited = Quadrotor::new(sigma.params().clone().with_mixer(mixer));
-    assert!(!limited.has_nominal_derivative());
+    assert!(!limited.is_ideal());
     check("rotor limits", &limited, |x| *x);
 
     let hooked =
@@ -106,24 +108,41 @@ fn the_held_step_is_the_closure_step_for_every_plant_configuration() {
             force_world: Vector3::new(0.3 * t, 0.0, -0.1),
             torque_body: Vector3::new(0.0, 1e-3, 0.0),
         });
-    assert!(!hooked.has_nominal_derivative());
+    assert!(!hooked.is_ideal());
     check("external hook", &hooked, |x| *x);
 
     let lagged = Quadrotor::reference().with_motor_lag(MotorLag::new(0.03).expect("lag"));
-    assert!(!lagged.has_nominal_derivative());
+    // The lagged plant integrates the general rigid-body equations under the rotor states.
+    assert!(lagged.quadrotor().is_ideal());
+    assert!(drag.ideal().is_none() && limited.ideal().is_none() && hooked.ideal().is_none());
     let hover = Wrench::thrust_only(0.8 * 9.81);
     check("motor lag", &lagged, |x| lagged.initial_state(x, &hover));
 }
 
+/// The ideal plant's branch-free equations are the general ones of the quadrotor it comes
+/// from (and of one with a hook that adds nothing), bit for bit, and it reports the same
+/// actuation.
 #[test]
-fn the_nominal_derivative_is_the_derivative_of_the_papers_sigma() {
+fn the_ideal_quadrotor_is_the_papers_sigma() {
     let sigma = Quadrotor::reference();
+    let ideal = sigma.ideal().expect("the reference vehicle is Σ");
+    assert_eq!(ideal, IdealQuadrotor::reference());
+    let hooked = Quadrotor::reference()
+        .with_external_wrench(|_, _| aerobat_plant::ExternalWrench::default());
     let mut rng = Seeded(11);
     for _ in 0..200 {
         let (x, wrench, t) = (rng.state(), rng.wrench(), rng.uniform(5.0));
         assert_eq!(
-            sigma.nominal_derivative(t, &x, &wrench),
+            ideal.derivative(t, &x, &wrench),
             sigma.derivative(t, &x, &wrench)
+        );
+        assert_eq!(
+            ideal.derivative(t, &x, &wrench),
+            hooked.derivative(t, &x, &wrench)
+        );
+        assert_eq!(
+            ideal.actuation(t, &x, &wrench),
+            sigma.actuation(t, &x, &wrench)
         );
         // and the rigid-body equations with the command as the applied wrench
         assert_eq!(

@@ -697,18 +697,33 @@ impl Prepared {
         sink: &mut S,
     ) -> RunReport {
         match (self.law, self.motor_lag) {
-            (Law::Dynamic(c), None) => self.simulate(plant, c, x0, sink),
+            (Law::Dynamic(c), None) => self.simulate_quadrotor(plant, c, x0, sink),
             (Law::Dynamic(c), Some(lag)) => self.simulate(plant.with_motor_lag(lag), c, x0, sink),
-            (Law::QuasiStatic(c), None) => self.simulate(plant, c, x0, sink),
+            (Law::QuasiStatic(c), None) => self.simulate_quadrotor(plant, c, x0, sink),
             (Law::QuasiStatic(c), Some(lag)) => {
                 self.simulate(plant.with_motor_lag(lag), c, x0, sink)
             }
-            (Law::Lee(c), None) => self.simulate(plant, c, x0, sink),
+            (Law::Lee(c), None) => self.simulate_quadrotor(plant, c, x0, sink),
             (Law::Lee(c), Some(lag)) => self.simulate(plant.with_motor_lag(lag), c, x0, sink),
-            (Law::Inertial(c), None) => self.simulate(plant, c, x0, sink),
+            (Law::Inertial(c), None) => self.simulate_quadrotor(plant, c, x0, sink),
             (Law::Inertial(c), Some(lag)) => self.simulate(plant.with_motor_lag(lag), c, x0, sink),
-            (Law::Euler(c), None) => self.simulate(plant, c, x0, sink),
+            (Law::Euler(c), None) => self.simulate_quadrotor(plant, c, x0, sink),
             (Law::Euler(c), Some(lag)) => self.simulate(plant.with_motor_lag(lag), c, x0, sink),
+        }
+    }
+
+    /// A flight of `plant`, as the branch-free [`IdealQuadrotor`](aerobat_plant::IdealQuadrotor)
+    /// when it is the paper's Σ (the same numbers, without the branches for the extras).
+    fn simulate_quadrotor<C: Controller, S: TraceSink + ?Sized>(
+        &self,
+        plant: Quadrotor,
+        controller: C,
+        x0: &RigidBodyState,
+        sink: &mut S,
+    ) -> RunReport {
+        match plant.ideal() {
+            Some(sigma) => self.simulate(sigma, controller, x0, sink),
+            None => self.simulate(plant, controller, x0, sink),
         }
     }
 

@@ -10,7 +10,7 @@ use aerobat_core::{
     Controller, Plant, Reference, ReferenceOrder, ReferenceSample, RigidBodyState, standard_gravity,
 };
 use aerobat_flat::{Circle, FlatReference, Heading};
-use aerobat_plant::Quadrotor;
+use aerobat_plant::IdealQuadrotor;
 use aerobat_sim::{Integrator, rk4_step};
 use nalgebra::Vector3;
 use std::convert::Infallible;
@@ -39,7 +39,7 @@ pub fn start() -> RigidBodyState {
 /// The dynamic feedback for the reference vehicle, default gains.
 pub fn dynamic() -> DynamicFeedback {
     DynamicFeedback::new(
-        *Quadrotor::reference().params().rigid_body(),
+        *IdealQuadrotor::reference().rigid_body(),
         DynamicGains::default(),
     )
 }
@@ -47,7 +47,7 @@ pub fn dynamic() -> DynamicFeedback {
 /// The quasi-static feedback for the reference vehicle, default gains.
 pub fn quasi_static() -> QuasiStaticFeedback {
     QuasiStaticFeedback::new(
-        *Quadrotor::reference().params().rigid_body(),
+        *IdealQuadrotor::reference().rigid_body(),
         QuasiStaticGains::default(),
     )
 }
@@ -79,12 +79,17 @@ impl<C: Controller> SampledLoop<C> {
 
     /// One step of length [`DT`].
     #[inline(always)]
-    pub fn step(&mut self, plant: &Quadrotor, law: &C, reference: &impl Reference) {
+    pub fn step(&mut self, plant: &IdealQuadrotor, law: &C, reference: &impl Reference) {
         reference
             .sample_into(self.t, self.order, &mut self.r)
             .expect("regular reference");
         let out = law
-            .evaluate(self.t, plant.rigid_body(&self.x), &self.z, &self.r)
+            .evaluate(
+                self.t,
+                &plant.output(self.t, &self.x).rigid_body,
+                &self.z,
+                &self.r,
+            )
             .expect("regular evaluation");
         self.x = Integrator::Rk4.step_held(plant, &self.x, self.t, DT, &out.wrench);
         self.z = law.advance_held(&self.z, &out, DT);
@@ -109,8 +114,9 @@ impl<C: Controller> ContinuousLoop<C> {
     pub fn new(law: &C, reference: &impl Reference) -> Self {
         let order = law.reference_order();
         let x = start();
-        let r = reference
-            .sample_to_order(0.0, order)
+        let mut r = ReferenceSample::zeroed();
+        reference
+            .sample_into(0.0, order, &mut r)
             .expect("regular reference");
         Self {
             order,
@@ -123,7 +129,7 @@ impl<C: Controller> ContinuousLoop<C> {
 
     /// One step of length [`DT`].
     #[inline(always)]
-    pub fn step(&mut self, plant: &Quadrotor, law: &C, reference: &impl Reference) {
+    pub fn step(&mut self, plant: &IdealQuadrotor, law: &C, reference: &impl Reference) {
         let Self {
             order,
             cache,
@@ -144,7 +150,7 @@ impl<C: Controller> ContinuousLoop<C> {
                 }
             };
             let out = law
-                .evaluate(ts, plant.rigid_body(x), z, &cache[slot].1)
+                .evaluate(ts, &plant.output(ts, x).rigid_body, z, &cache[slot].1)
                 .expect("regular evaluation");
             Ok::<_, Infallible>((plant.derivative(ts, x, &out.wrench), out.state_derivative))
         })

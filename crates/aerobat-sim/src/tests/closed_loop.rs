@@ -271,23 +271,18 @@ struct OrderSpy {
 }
 
 impl aerobat_core::Reference for OrderSpy {
-    fn sample(
-        &self,
-        t: f64,
-    ) -> Result<aerobat_core::ReferenceSample, aerobat_core::ReferenceError> {
-        self.sample_to_order(t, aerobat_core::ReferenceOrder::Full)
-    }
-    fn sample_to_order(
+    fn sample_into(
         &self,
         t: f64,
         order: aerobat_core::ReferenceOrder,
-    ) -> Result<aerobat_core::ReferenceSample, aerobat_core::ReferenceError> {
+        out: &mut aerobat_core::ReferenceSample,
+    ) -> Result<(), aerobat_core::ReferenceError> {
         let mut asked = self.asked.get();
         asked[usize::from(order == aerobat_core::ReferenceOrder::Full)] += 1;
         self.asked.set(asked);
-        let mut r = self.inner.sample(t)?;
-        r.order = order;
-        Ok(r)
+        self.inner.sample_into(t, order, out)?;
+        out.order = order;
+        Ok(())
     }
 }
 

@@ -333,5 +333,5 @@ fn measurement_noise_has_the_configured_statistics_and_is_reproducible() {
         Simulation::new(plant, ZeroWrench, hover_at(0.0), x0, config),
         Err(SimError::InvalidConfig { field: "noise", .. })
     ));
-    let _ = plant.rigid_body(&x0);
+    let _ = plant.output(0.0, &x0);
 }

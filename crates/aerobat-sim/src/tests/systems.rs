@@ -3,9 +3,9 @@
 //! whose state is a double integrator, wrappers that fail on purpose, and analytic references.
 
 use aerobat_core::{
-    Actuation, ControlError, ControlOutput, Controller, Diagnostics, Plant, Reference,
-    ReferenceError, ReferenceSample, RigidBodyParams, RigidBodyState, RigidBodyTangent,
-    Singularity, Wrench, standard_gravity,
+    Actuation, ControlError, ControlOutput, Controller, Diagnostics, Plant, PlantOutput, Reference,
+    ReferenceError, ReferenceOrder, ReferenceSample, RigidBodyParams, RigidBodyState,
+    RigidBodyTangent, Singularity, Wrench, standard_gravity,
 };
 use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
 
@@ -70,8 +70,8 @@ impl Plant for TestPlant {
         dx
     }
 
-    fn rigid_body<'a>(&self, x: &'a RigidBodyState) -> &'a RigidBodyState {
-        x
+    fn output(&self, _t: f64, x: &RigidBodyState) -> PlantOutput {
+        PlantOutput::full_state(*x)
     }
 
     fn actuation(&self, _t: f64, _x: &RigidBodyState, w: &Wrench) -> Actuation {
@@ -319,7 +319,20 @@ pub struct Circle {
 }
 
 impl Reference for Circle {
-    fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
+    fn sample_into(
+        &self,
+        t: f64,
+        _order: ReferenceOrder,
+        out: &mut ReferenceSample,
+    ) -> Result<(), ReferenceError> {
+        *out = self.at(t)?;
+        Ok(())
+    }
+}
+
+impl Circle {
+    /// The (full) sample at `t`.
+    fn at(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
         let g = standard_gravity();
         let mut p = [Vector3::zeros(); 7];
         let (s, c) = (self.rate * t).sin_cos();
@@ -352,7 +365,20 @@ pub struct RampToFreeFall {
 }
 
 impl Reference for RampToFreeFall {
-    fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
+    fn sample_into(
+        &self,
+        t: f64,
+        _order: ReferenceOrder,
+        out: &mut ReferenceSample,
+    ) -> Result<(), ReferenceError> {
+        *out = self.at(t)?;
+        Ok(())
+    }
+}
+
+impl RampToFreeFall {
+    /// The (full) sample at `t`.
+    fn at(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
         let g = standard_gravity();
         let gz = g.z.abs();
         let mut p = [Vector3::zeros(); 7];
@@ -383,7 +409,20 @@ pub struct NanAfter {
 }
 
 impl Reference for NanAfter {
-    fn sample(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
+    fn sample_into(
+        &self,
+        t: f64,
+        _order: ReferenceOrder,
+        out: &mut ReferenceSample,
+    ) -> Result<(), ReferenceError> {
+        *out = self.at(t)?;
+        Ok(())
+    }
+}
+
+impl NanAfter {
+    /// The (full) sample at `t`.
+    fn at(&self, t: f64) -> Result<ReferenceSample, ReferenceError> {
         let mut r = ReferenceSample::hover(t, Vector3::new(0.0, 0.0, 1.0), 0.0, standard_gravity());
         if t >= self.t_nan {
             r.position_derivatives[0].x = f64::NAN;
