@@ -6,6 +6,7 @@
 //! half-done is written), 2 for a command-line usage error (clap), 3 when `fly` ran but the
 //! flight failed (its trace up to the failure and its summary are written).
 
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -14,9 +15,17 @@ use aerobat::run::Overrides;
 use aerobat::scenario::{ControllerKind, Scenario, builtin};
 use clap::{Parser, Subcommand};
 
+/// The exit statuses, shown by `--help` (and listed in the README).
+const EXIT_CODES: &str = "\
+Exit status:
+  0    success (also when standard output is closed early, e.g. `aerobat list | head -1`)
+  1    invalid scenario, option or output (a full disk or device, a busy output folder)
+  2    command-line usage error
+  3    a flight failed (`fly`: its trace and summary up to the failure are written)";
+
 /// Quadrotor tracking on SO(3) with the moving-frame controllers of Konz & Rudolph.
 #[derive(Debug, Parser)]
-#[command(name = "aerobat", version, about, long_about = None)]
+#[command(name = "aerobat", version, about, long_about = None, after_help = EXIT_CODES)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -99,12 +108,35 @@ fn load(scenario: &str) -> anyhow::Result<Scenario> {
     Scenario::resolve(scenario).map_err(|e| anyhow::anyhow!("scenario {scenario}: {e}"))
 }
 
+/// Standard output was closed by its reader (`aerobat list | head -1`): nothing more to say.
+#[derive(Debug, thiserror::Error)]
+#[error("standard output closed")]
+struct StdoutClosed;
+
+/// Writes `text` to standard output and flushes it. A closed pipe is [`StdoutClosed`] (the
+/// command then ends quietly with status 0, as other Unix tools do); any other failure, e.g. a
+/// full device, is an error.
+fn emit(text: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(StdoutClosed.into()),
+        Err(e) => Err(anyhow::anyhow!("cannot write to standard output: {e}")),
+    }
+}
+
+/// Writes a line to standard error; a failure there has nowhere left to be reported.
+fn warn(text: &str) {
+    let _ = writeln!(std::io::stderr().lock(), "{text}");
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
         Ok(code) => code,
+        Err(e) if e.is::<StdoutClosed>() => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            warn(&format!("error: {e:#}"));
             ExitCode::from(1)
         }
     }
@@ -126,37 +158,42 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             };
             let flight = commands::fly(s, overrides, run.out.as_deref(), !no_plots)
                 .map_err(|e| anyhow::anyhow!("{scenario}: {e}"))?;
-            print!("{}", flight.summary.human());
             let names: Vec<String> = flight
                 .files
                 .iter()
                 .filter_map(|f| f.file_name().map(|n| n.to_string_lossy().into_owned()))
                 .collect();
-            println!(
-                "  wrote           {}/{{{}}}",
+            let printed = emit(&format!(
+                "{}  wrote           {}/{{{}}}\n",
+                flight.summary.human(),
                 flight.dir.display(),
                 names.join(", ")
-            );
+            ));
+            if let Err(e) = printed
+                && !e.is::<StdoutClosed>()
+            {
+                return Err(e);
+            }
             if let Some(f) = &flight.summary.failure {
-                eprintln!(
+                warn(&format!(
                     "error: the flight failed at t = {} s: {}; the trace up to that instant is in {}",
                     f.stage_t
                         .or(f.t)
                         .map_or("?".to_string(), |t| format!("{t}")),
                     f.cause,
                     flight.dir.join("trace.csv").display()
-                );
+                ));
                 return Ok(ExitCode::from(3));
             }
             Ok(ExitCode::SUCCESS)
         }
         Command::List => {
-            print!("{}", commands::list());
+            emit(&commands::list())?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Show { scenario } => match builtin(&scenario) {
             Some(b) => {
-                print!("{}", b.toml);
+                emit(b.toml)?;
                 Ok(ExitCode::SUCCESS)
             }
             None => Err(anyhow::anyhow!(
@@ -176,11 +213,11 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             };
             let c = commands::compare(s, &controllers, overrides, run.out.as_deref())
                 .map_err(|e| anyhow::anyhow!("{scenario}: {e}"))?;
-            print!("{}", aerobat::output::compare_text(&c.rows));
-            println!(
-                "wrote {}/{{compare.csv, compare.md, compare.svg, <controller>/…}}",
+            emit(&format!(
+                "{}wrote {}/{{compare.csv, compare.md, compare.svg, <controller>/…}}\n",
+                aerobat::output::compare_text(&c.rows),
                 c.dir.display()
-            );
+            ))?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Campaign {
@@ -215,11 +252,11 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 commands::campaign(s, overrides, options, run.out.as_deref(), Some(&progress));
             bar.finish_and_clear();
             let (summary, _, dir) = result.map_err(|e| anyhow::anyhow!("{scenario}: {e}"))?;
-            print!("{}", summary.human());
-            println!(
-                "  wrote           {}/{{runs.csv, campaign.json}}",
+            emit(&format!(
+                "{}  wrote           {}/{{runs.csv, campaign.json}}\n",
+                summary.human(),
                 dir.display()
-            );
+            ))?;
             Ok(ExitCode::SUCCESS)
         }
     }
