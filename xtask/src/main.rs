@@ -65,13 +65,38 @@ const STEPS: &[Step] = &[
         name: "doc",
         slow: true,
         run: |root| {
+            // One crate at a time in layer order, then the rest: rustdoc links to a dependency
+            // only if that dependency's docs already exist, so a parallel build renders some
+            // links literally depending on which crate finished first.
+            for krate in DOC_ORDER {
+                cargo(
+                    root,
+                    &["doc", "--no-deps", "-p", krate],
+                    &[("RUSTDOCFLAGS", "-D warnings")],
+                )?;
+            }
             cargo(
                 root,
                 &["doc", "--workspace", "--no-deps"],
                 &[("RUSTDOCFLAGS", "-D warnings")],
-            )
+            )?;
+            let literal = literal_links(&root.join("target").join("doc"))?;
+            if literal.is_empty() {
+                Ok(())
+            } else {
+                for l in &literal {
+                    eprintln!("  {l}");
+                }
+                Err(format!(
+                    "{} intra-doc link(s) rendered literally",
+                    literal.len()
+                ))
+            }
         },
-        hint: "fix the rustdoc warnings above (broken intra-doc links, missing docs)",
+        hint: "fix the rustdoc warnings above (broken intra-doc links, missing docs); a link \
+               rendered as literal `[name]` points into a crate `--no-deps` does not document: \
+               re-export the item from the crate that links to it, or link through a path \
+               inside the crate",
     },
     Step {
         name: "layers",
@@ -90,6 +115,49 @@ const STEPS: &[Step] = &[
         hint: "a crate depends on something DESIGN.md §2 forbids; remove the dependency or move the code to the right layer",
     },
 ];
+
+/// The library crates, each after the crates it depends on.
+const DOC_ORDER: [&str; 7] = [
+    "aerobat-so3",
+    "aerobat-core",
+    "aerobat-flat",
+    "aerobat-control",
+    "aerobat-plant",
+    "aerobat-sim",
+    "aerobat",
+];
+
+/// Intra-doc links that rustdoc resolved but could not turn into a URL (an item of a dependency
+/// that `--no-deps` does not document): they render as a literal `[<code>name</code>]`. Scans the
+/// HTML of the workspace's crates (`aerobat*`) under `doc`; returns "file: excerpt" per hit.
+fn literal_links(doc: &Path) -> Result<Vec<String>, String> {
+    let mut hits = Vec::new();
+    let mut stack = Vec::new();
+    let roots =
+        std::fs::read_dir(doc).map_err(|e| format!("cannot read {}: {e}", doc.display()))?;
+    for entry in roots.flatten() {
+        if entry.file_name().to_string_lossy().starts_with("aerobat") {
+            stack.push(entry.path());
+        }
+    }
+    while let Some(path) = stack.pop() {
+        if path.is_dir() {
+            let entries = std::fs::read_dir(&path)
+                .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            stack.extend(entries.flatten().map(|e| e.path()));
+        } else if path.extension().is_some_and(|e| e == "html") {
+            let html = std::fs::read_to_string(&path)
+                .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            for (at, _) in html.match_indices("[<code>") {
+                let end = html[at..].find(']').map_or(html.len(), |e| at + e + 1);
+                let excerpt = html.get(at..end.min(at + 120)).unwrap_or("");
+                hits.push(format!("{}: {excerpt}", path.display()));
+            }
+        }
+    }
+    hits.sort();
+    Ok(hits)
+}
 
 fn cargo(root: &Path, args: &[&str], envs: &[(&str, &str)]) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());

@@ -1,12 +1,14 @@
 //! The design-time error of this crate: what can go wrong when poles, gains or thresholds are
-//! chosen. Run-time failures of a control law are [`aerobat_core::ControlError`].
+//! chosen. Run-time failures of a control law are [`ControlError`](crate::ControlError).
 
 /// Why a gain or threshold choice was rejected.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ControlDesignError {
     /// A pole has a NaN or infinite part.
-    #[error("pole {index} is not finite ({re} + {im}i)")]
+    #[error("{subsystem}: pole {index} is not finite ({re} + {im}i)")]
     NonFinitePole {
+        /// The subsystem the poles were meant for (e.g. "position x", "twist", "Lee attitude").
+        subsystem: &'static str,
         /// Position of the pole in the list given.
         index: usize,
         /// Real part, rad/s.
@@ -17,9 +19,11 @@ pub enum ControlDesignError {
     /// A pole is not in the open left half plane: the error dynamics would not be asymptotically
     /// stable.
     #[error(
-        "pole {index} has real part {re} >= 0 (the error dynamics would not be asymptotically stable)"
+        "{subsystem}: pole {index} has real part {re} >= 0 (the error dynamics would not be asymptotically stable)"
     )]
     UnstablePole {
+        /// The subsystem the poles were meant for (e.g. "position x", "twist", "Lee attitude").
+        subsystem: &'static str,
         /// Position of the pole in the list given.
         index: usize,
         /// Its real part, rad/s.
@@ -36,8 +40,12 @@ pub enum ControlDesignError {
         got: usize,
     },
     /// The characteristic polynomial of finite poles overflowed.
-    #[error("the gains of poles this large are not finite (coefficient {index} = {value})")]
+    #[error(
+        "{subsystem}: the gains of poles this large are not finite (coefficient {index} = {value})"
+    )]
     NonFiniteGain {
+        /// The subsystem the poles were meant for.
+        subsystem: &'static str,
         /// Which coefficient (of s^index).
         index: usize,
         /// Its value.

@@ -100,10 +100,19 @@ fn polynomial_for<const N: usize>(
     for (index, pole) in poles.iter().enumerate() {
         let (re, im) = (pole.real_part(), pole.imaginary_part());
         if !(re.is_finite() && im.is_finite()) {
-            return Err(ControlDesignError::NonFinitePole { index, re, im });
+            return Err(ControlDesignError::NonFinitePole {
+                subsystem,
+                index,
+                re,
+                im,
+            });
         }
         if re >= 0.0 {
-            return Err(ControlDesignError::UnstablePole { index, re });
+            return Err(ControlDesignError::UnstablePole {
+                subsystem,
+                index,
+                re,
+            });
         }
     }
     // c holds the non-leading coefficients of a monic polynomial of degree `deg`.
@@ -147,7 +156,11 @@ fn polynomial_for<const N: usize>(
         }
     }
     if let Some((index, &value)) = c.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        return Err(ControlDesignError::NonFiniteGain { index, value });
+        return Err(ControlDesignError::NonFiniteGain {
+            subsystem,
+            index,
+            value,
+        });
     }
     Ok(c)
 }

@@ -10,11 +10,23 @@
 //! own singular configurations as typed errors.
 //!
 //! The moving-frame laws follow the derivation of the project's paper NOTES (authoritative over
-//! the printed paper: errata 4–10). Every law implements [`aerobat_core::Controller`], takes the
-//! controller's own model (m, Θ) as an [`aerobat_core::RigidBodyParams`] value, never allocates
-//! or panics in `evaluate`, and returns a typed [`aerobat_core::ControlError`] (never NaN) on
+//! the printed paper: errata 4–10). Every law implements [`Controller`], takes the
+//! controller's own model (m, Θ) as an [`RigidBodyParams`] value, never allocates
+//! or panics in `evaluate`, and returns a typed [`ControlError`] (never NaN) on
 //! singular configurations ([`Thresholds`], [`BaselineThresholds`]) or non-finite input.
 //! Gravity is the reference sample's `gravity_world`.
+
+/// The core types this crate's API takes and returns (the [`Controller`] seam, its inputs and
+/// outputs), re-exported so a controller-only user needs no `aerobat-core` dependency of their
+/// own.
+pub use aerobat_core::{
+    ControlError, ControlOutput, Controller, Diagnostics, ReferenceOrder, ReferenceSample,
+    RigidBodyParams, RigidBodyState, STANDARD_GRAVITY, Singularity, Wrench, standard_gravity,
+};
+/// nalgebra, re-exported: the vector and matrix types of this crate's API are this version's
+/// (write `aerobat_control::nalgebra::Vector3` and no version of your own can mismatch).
+#[doc(no_inline)]
+pub use nalgebra;
 
 pub mod baselines;
 mod dynamic;

@@ -1,5 +1,5 @@
 //! The distances to the singular sets at which the moving-frame feedbacks stop with a typed
-//! [`aerobat_core::ControlError`] instead of dividing by (almost) zero.
+//! [`ControlError`](crate::ControlError) instead of dividing by (almost) zero.
 
 use aerobat_core::STANDARD_GRAVITY;
 
@@ -19,11 +19,11 @@ pub const DEFAULT_ORTHOGONAL_THRESHOLD: f64 = 1e-2;
 
 /// Singularity thresholds of the moving-frame feedbacks. A law fails with
 /// `ControlError::Singular` when
-/// - |ξ₁| ≤ `free_fall` (m/s²): free fall, margin ξ₁ ([`aerobat_core::Singularity::FreeFall`]);
+/// - |ξ₁| ≤ `free_fall` (m/s²): free fall, margin ξ₁ ([`Singularity::FreeFall`](crate::Singularity::FreeFall));
 /// - 1 + D_zᶻ ≤ `antipodal`: the tilt–twist decomposition, margin 1 + D_zᶻ
-///   ([`aerobat_core::Singularity::AntipodalThrust`], both laws);
+///   ([`Singularity::AntipodalThrust`](crate::Singularity::AntipodalThrust), both laws);
 /// - |D_zᶻ| ≤ `orthogonal`: the quasi-static thrust solve, margin D_zᶻ
-///   ([`aerobat_core::Singularity::OrthogonalThrust`], quasi-static law only).
+///   ([`Singularity::OrthogonalThrust`](crate::Singularity::OrthogonalThrust), quasi-static law only).
 ///
 /// # Example
 /// ```

@@ -6,6 +6,11 @@
 //! Conventions (docs/conventions.md): SI units, world z up, `world_from_body` = R with the body
 //! axes as columns, `omega_body` = ω with Ṙ = R·hat(ω).
 
+/// nalgebra, re-exported: the vector and matrix types of this crate's API are this version's
+/// (write `aerobat_core::nalgebra::Vector3` and no version of your own can mismatch).
+#[doc(no_inline)]
+pub use nalgebra;
+
 mod controller;
 mod finite;
 mod plant;

@@ -1,5 +1,5 @@
 //! Flat trajectory planning for aerobat: what a user wants to fly, turned into the
-//! [`ReferenceSample`](aerobat_core::ReferenceSample) stream the moving-frame controllers consume.
+//! [`ReferenceSample`] stream the moving-frame controllers consume.
 //!
 //! # Pipeline
 //! 1. A [`PositionTrajectory`] gives r_R, ṙ_R, …, r_R⁽⁶⁾ exactly (closed forms, no numerical
@@ -12,7 +12,7 @@
 //!    [`Heading::MinimalRotation`] (parallel transport of the heading along ē_z, defined along any
 //!    maneuver that never reaches free fall).
 //! 3. [`FlatReference`] applies the flatness map exactly (jet arithmetic, see below) and
-//!    implements [`Reference`](aerobat_core::Reference); sampling allocates nothing. Where a
+//!    implements [`Reference`]; sampling allocates nothing. Where a
 //!    parameterization breaks it returns `ReferenceError::FreeFall` or
 //!    `ReferenceError::HeadingUndefined` with the instant and the margin, never NaN.
 //! 4. [`scan`] checks a planned reference over an interval: minimum thrust, body rates, angular
@@ -59,6 +59,17 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+/// The core types this crate's API takes and returns, re-exported so a planner-only user needs no
+/// `aerobat-core` dependency of their own.
+pub use aerobat_core::{
+    Reference, ReferenceError, ReferenceOrder, ReferenceSample, RigidBodyParams, STANDARD_GRAVITY,
+    standard_gravity,
+};
+/// nalgebra, re-exported: the vector and matrix types of this crate's API are this version's
+/// (write `aerobat_flat::nalgebra::Vector3` and no version of your own can mismatch).
+#[doc(no_inline)]
+pub use nalgebra;
+
 mod bernstein;
 mod feasibility;
 mod flat;
@@ -80,8 +91,6 @@ pub use piecewise::{Extrapolation, PiecewisePolynomial};
 pub use primitives::{BarrelRoll, Circle, FigureEight, Line, PaperCycloid};
 pub use time_scaling::{TimeMap, TimeScaled};
 pub use trajectory::{DynTrajectory, Hover, PositionJet, PositionTrajectory};
-
-use aerobat_core::ReferenceError;
 
 /// Why a trajectory, a heading strategy or a scan could not be planned.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -7,10 +7,22 @@
 //!
 //! The pieces, from the inside out: [`Allocation`] (A and A⁻¹, factored once), [`Mixer`]
 //! (allocation + [`RotorLimits`] + [`SaturationPolicy`]), [`QuadrotorParams`] (mass properties,
-//! mixer, body drag), [`Quadrotor`] (the [`aerobat_core::Plant`] with state
-//! [`aerobat_core::RigidBodyState`]; gravity, [`Wind`], external wrench) and
+//! mixer, body drag), [`Quadrotor`] (the [`Plant`] with state
+//! [`RigidBodyState`]; gravity, [`Wind`], external wrench) and
 //! [`LaggedQuadrotor`] (the same vehicle with rotor forces as extra states). Rotor numbering:
 //! see `ROTORS.md` of this crate and docs/conventions.md.
+
+/// The core types this crate's API takes and returns (the [`Plant`] seam, the rigid-body state
+/// and parameters, the wrench), re-exported so a plant-only user needs no `aerobat-core`
+/// dependency of their own.
+pub use aerobat_core::{
+    Actuation, ParamError, Plant, RigidBodyParams, RigidBodyState, RigidBodyTangent,
+    STANDARD_GRAVITY, State, Tangent, Wrench, standard_gravity,
+};
+/// nalgebra, re-exported: the vector and matrix types of this crate's API are this version's
+/// (write `aerobat_plant::nalgebra::Vector3` and no version of your own can mismatch).
+#[doc(no_inline)]
+pub use nalgebra;
 
 mod allocation;
 mod mixer;

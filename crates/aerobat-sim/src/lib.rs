@@ -1,9 +1,9 @@
 //! Simulation for aerobat: it integrates anything that implements the seams of `aerobat-core`
-//! ([`Plant`](aerobat_core::Plant), [`Controller`](aerobat_core::Controller),
-//! [`Reference`](aerobat_core::Reference)) and knows nothing about rotors or flatness.
+//! ([`Plant`], [`Controller`],
+//! [`Reference`]) and knows nothing about rotors or flatness.
 //!
 //! - [`integrator`]: the Lie-group Runge–Kutta–Munthe-Kaas method of order 4 ([`rk4_step`]) and
-//!   explicit Euler ([`euler_step`]) for any [`State`](aerobat_core::State).
+//!   explicit Euler ([`euler_step`]) for any [`State`].
 //! - [`Simulation`]: the continuous-time closed loop (plant and controller state advance as one
 //!   state, the controller is evaluated at every RK stage) and the sampled-data closed loop
 //!   (zero-order hold, discrete controller update, optional measurement noise and command delay).
@@ -15,6 +15,17 @@
 //!
 //! Failures never panic: a run stops with a typed [`SimError`] carrying the time and the cause,
 //! and the trace up to that instant is kept in the sink.
+
+/// The seams this crate integrates and the core types of its API, re-exported so a user needs no
+/// `aerobat-core` dependency of their own.
+pub use aerobat_core::{
+    ControlError, ControlOutput, Controller, Diagnostics, Plant, Reference, ReferenceError,
+    ReferenceOrder, ReferenceSample, RigidBodyState, State, Tangent, Wrench,
+};
+/// nalgebra, re-exported: the vector and matrix types of this crate's API are this version's
+/// (write `aerobat_sim::nalgebra::Vector3` and no version of your own can mismatch).
+#[doc(no_inline)]
+pub use nalgebra;
 
 pub mod campaign;
 mod config;

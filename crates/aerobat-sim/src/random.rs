@@ -1,5 +1,5 @@
 //! Seeded random numbers for noise and Monte Carlo perturbations, hand-rolled on any
-//! [`rand::Rng`] (the campaigns use `rand_xoshiro::Xoshiro256PlusPlus`): uniform variates with
+//! `rand::Rng` (the campaigns use `rand_xoshiro::Xoshiro256PlusPlus`): uniform variates with
 //! 53 random bits, standard normals by Box–Muller, random vectors and rotation vectors, and the
 //! measurement-noise model of the sampled-data loop. Everything here is deterministic for a
 //! given generator state and allocates nothing.

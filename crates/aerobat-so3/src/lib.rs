@@ -7,6 +7,11 @@
 //! maps body coordinates to world coordinates and its angular velocity in body coordinates is
 //! `ω = vee(Rᵀ Ṙ)`, so `Ṙ = R·hat(ω)`.
 
+/// nalgebra, re-exported: the vector and matrix types of this crate's API are this version's
+/// (write `aerobat_so3::nalgebra::Vector3` and no version of your own can mismatch).
+#[doc(no_inline)]
+pub use nalgebra;
+
 mod exp_log;
 mod tilt_twist;
 

@@ -18,8 +18,17 @@
 //! # Ok::<(), aerobat::scenario::ScenarioError>(())
 //! ```
 
+/// nalgebra, re-exported: the vector and matrix types of every crate's API are this version's.
+#[doc(no_inline)]
+pub use nalgebra;
+
 pub use aerobat_control as control;
-pub use aerobat_core::*;
+pub use aerobat_core::{
+    Actuation, ControlError, ControlOutput, Controller, Diagnostics, FiniteCheck, ParamError,
+    Plant, Reference, ReferenceError, ReferenceOrder, ReferenceSample, RigidBodyParams,
+    RigidBodyState, RigidBodyTangent, STANDARD_GRAVITY, Singularity, State, Tangent, Wrench,
+    standard_gravity,
+};
 pub use aerobat_flat as flat;
 pub use aerobat_plant as plant;
 pub use aerobat_sim as sim;

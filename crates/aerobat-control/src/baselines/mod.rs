@@ -1,5 +1,5 @@
 //! The baseline controllers the moving-frame feedbacks are compared against, on the same
-//! [`aerobat_core::Controller`] seam: Lee, Leok & McClamroch's geometric tracking on SE(3)
+//! [`Controller`](crate::Controller) seam: Lee, Leok & McClamroch's geometric tracking on SE(3)
 //! ([`LeeController`]), the inertial-frame quasi-static feedback linearization of Fritsch et al.
 //! ([`InertialQuasiStatic`]) and a ZYX Euler-angle cascade ([`EulerCascade`]); their singularity
 //! thresholds ([`BaselineThresholds`]) and the derivative jets they share (desired force,
@@ -60,12 +60,12 @@ pub const DEFAULT_GIMBAL_LOCK_THRESHOLD: f64 = 1e-2;
 /// uses the moving-frame [`crate::Thresholds`], its orthogonal threshold applied to |R_zᶻ|).
 /// A baseline fails with `ControlError::Singular` when
 /// - ‖F_d‖/m ≤ `free_fall` (m/s²): the desired force vanishes, margin ‖F_d‖/m
-///   ([`aerobat_core::Singularity::FreeFall`]);
+///   ([`Singularity::FreeFall`](crate::Singularity::FreeFall));
 /// - the heading construction's margin ≤ `heading`: ‖b₃d × b₁‖ for Lee, the reference's
 ///   cos(pitch) for the Euler cascade's exact feedforward
-///   ([`aerobat_core::Singularity::HeadingUndefined`]);
+///   ([`Singularity::HeadingUndefined`](crate::Singularity::HeadingUndefined));
 /// - |cos θ| ≤ `gimbal_lock`: ZYX gimbal lock of the Euler cascade (of the current attitude, and
-///   of the desired roll in its exact feedforward) ([`aerobat_core::Singularity::GimbalLock`]).
+///   of the desired roll in its exact feedforward) ([`Singularity::GimbalLock`](crate::Singularity::GimbalLock)).
 ///
 /// # Example
 /// ```

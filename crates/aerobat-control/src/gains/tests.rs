@@ -89,12 +89,20 @@ fn rejects_unstable_non_finite_and_miscounted_poles() {
     let r = ScalarGains::<2>::from_poles(&[Pole::Real(-1.0), Pole::Real(0.0)]);
     assert_eq!(
         r,
-        Err(ControlDesignError::UnstablePole { index: 1, re: 0.0 })
+        Err(ControlDesignError::UnstablePole {
+            subsystem: "error dynamics",
+            index: 1,
+            re: 0.0
+        })
     );
     let r = ScalarGains::<2>::from_poles(&[Pole::ConjugatePair { re: 0.5, im: 1.0 }]);
     assert_eq!(
         r,
-        Err(ControlDesignError::UnstablePole { index: 0, re: 0.5 })
+        Err(ControlDesignError::UnstablePole {
+            subsystem: "error dynamics",
+            index: 0,
+            re: 0.5
+        })
     );
     assert!(matches!(
         ScalarGains::<2>::from_poles(&[Pole::Real(f64::NAN), Pole::Real(-1.0)]),
@@ -149,8 +157,36 @@ fn rejects_unstable_non_finite_and_miscounted_poles() {
         &[Pole::Real(-1.0); 4],
         &[Pole::Real(1.0); 2],
     );
-    assert!(matches!(e, Err(ControlDesignError::UnstablePole { .. })));
-    assert!(e.expect_err("unstable").to_string().contains("real part"));
+    assert!(matches!(
+        e,
+        Err(ControlDesignError::UnstablePole {
+            subsystem: "twist",
+            ..
+        })
+    ));
+    let message = e.expect_err("unstable").to_string();
+    assert!(message.contains("real part"), "{message}");
+    assert!(message.starts_with("twist: "), "{message}");
+    let e = DynamicGains::from_poles(
+        &[
+            Pole::Real(-1.0),
+            Pole::Real(-1.0),
+            Pole::Real(0.5),
+            Pole::Real(-1.0),
+        ],
+        &[Pole::Real(-1.0); 2],
+    );
+    assert!(
+        matches!(
+            e,
+            Err(ControlDesignError::UnstablePole {
+                subsystem: "position x",
+                index: 2,
+                ..
+            })
+        ),
+        "{e:?}"
+    );
 }
 
 #[test]
