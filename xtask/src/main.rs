@@ -54,6 +54,19 @@ const STEPS: &[Step] = &[
         hint: "a unit, integration or doc test failed; rerun it alone with `cargo test -p <crate> <name>`",
     },
     Step {
+        name: "features",
+        slow: false,
+        // A controller-only user builds aerobat-flat without faer (`min-snap` off).
+        run: |root| {
+            cargo(
+                root,
+                &["check", "-p", "aerobat-flat", "--no-default-features"],
+                &[],
+            )
+        },
+        hint: "code outside aerobat-flat's `min-snap` feature uses it; gate it with #[cfg(feature = \"min-snap\")]",
+    },
+    Step {
         name: "benches",
         slow: true,
         // Every bench target once in test mode (criterion runs each benchmark a single time,

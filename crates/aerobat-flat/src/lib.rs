@@ -15,8 +15,17 @@
 //!    implements [`Reference`]; sampling allocates nothing. Where a
 //!    parameterization breaks it returns `ReferenceError::FreeFall` or
 //!    `ReferenceError::HeadingUndefined` with the instant and the margin, never NaN.
+//!
+//!    Without a trajectory, [`FlatOutputs`] / [`sample_from_flat_outputs`] apply the same map to
+//!    one instant's flat outputs (position derivatives and yaw with its derivatives), for a
+//!    controller fed by a trajectory generator of the user's own.
 //! 4. [`scan`] checks a planned reference over an interval: minimum thrust, body rates, angular
 //!    accelerations, rotor forces, heading margin, and the first failure.
+//!
+//! # Features
+//! `min-snap` (default) provides [`MinSnap`], whose banded solver uses faer. Without it
+//! (`default-features = false`) the crate builds on nalgebra alone: every primitive, the
+//! heading strategies, the flatness map and [`FlatOutputs`].
 //!
 //! # Exactness
 //! With a = r̈_R − g the jets a..a⁽⁴⁾ are normalized by the Leibniz recurrences for n = ‖a‖ and
@@ -73,8 +82,10 @@ pub use nalgebra;
 mod bernstein;
 mod feasibility;
 mod flat;
+mod flat_outputs;
 mod heading;
 mod jet;
+#[cfg(feature = "min-snap")]
 mod min_snap;
 mod piecewise;
 mod primitives;
@@ -85,7 +96,9 @@ pub use feasibility::{Extremum, FeasibilityReport, RotorExtremum, RotorLimits, R
 pub use flat::{
     DEFAULT_FREE_FALL_MARGIN, DEFAULT_HEADING_MARGIN, FlatReference, FlatSample, Thresholds,
 };
+pub use flat_outputs::{FlatOutputs, sample_from_flat_outputs};
 pub use heading::Heading;
+#[cfg(feature = "min-snap")]
 pub use min_snap::{MinSnap, SolveDiagnostics, TimeAllocation, Waypoint};
 pub use piecewise::{Extrapolation, PiecewisePolynomial};
 pub use primitives::{BarrelRoll, Circle, FigureEight, Line, PaperCycloid};
@@ -216,4 +229,5 @@ pub(crate) fn check_finite(value: f64, what: &'static str) -> Result<(), PlanErr
 }
 
 #[cfg(test)]
+#[cfg(feature = "min-snap")]
 mod tests;
