@@ -82,6 +82,12 @@ pub enum PlantError {
         /// Upper limit, N.
         max: f64,
     },
+    /// Wind was given to a vehicle without body drag: wind acts through the drag alone, so the
+    /// flight would be exactly the calm-air one.
+    #[error(
+        "wind has no effect on a vehicle without body drag (body_drag = 0): give the vehicle a drag or drop the wind"
+    )]
+    WindWithoutDrag,
 }
 
 #[cfg(test)]

@@ -239,6 +239,28 @@ impl QuadrotorParams {
     pub fn body_drag(&self) -> &Vector3<f64> {
         &self.body_drag
     }
+
+    /// Whether `wind` can act on this vehicle: [`PlantError::WindWithoutDrag`] when the wind is
+    /// not calm and every drag coefficient is zero (wind acts through the drag alone, so the
+    /// flight would be the calm-air one).
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_plant::{PlantError, QuadrotorParams, Wind};
+    /// use nalgebra::Vector3;
+    /// let wind = Wind::constant(Vector3::new(5.0, 0.0, 0.0))?;
+    /// let bare = QuadrotorParams::reference();
+    /// assert_eq!(bare.check_wind(&wind), Err(PlantError::WindWithoutDrag));
+    /// assert_eq!(bare.check_wind(&Wind::calm()), Ok(()));
+    /// assert_eq!(bare.with_body_drag([0.1, 0.1, 0.2])?.check_wind(&wind), Ok(()));
+    /// # Ok::<(), PlantError>(())
+    /// ```
+    pub fn check_wind(&self, wind: &Wind) -> Result<(), PlantError> {
+        if !wind.is_calm() && self.body_drag == Vector3::zeros() {
+            return Err(PlantError::WindWithoutDrag);
+        }
+        Ok(())
+    }
 }
 
 /// The first-order motor lag Ḟ = (F_cmd − F)/τ_m with time constant τ_m > 0 (s).
@@ -363,7 +385,9 @@ impl Quadrotor {
         Ok(self)
     }
 
-    /// The same plant in `wind` (it acts through the body drag only).
+    /// The same plant in `wind`. Wind acts through the body drag only: on a vehicle without
+    /// drag (such as [`Quadrotor::reference`]) it changes nothing — [`Quadrotor::try_with_wind`]
+    /// refuses that combination.
     ///
     /// # Example
     /// ```
@@ -377,6 +401,28 @@ impl Quadrotor {
     pub fn with_wind(mut self, wind: Wind) -> Self {
         self.wind = wind;
         self
+    }
+
+    /// [`Quadrotor::with_wind`], refusing a wind that cannot act on the vehicle
+    /// ([`QuadrotorParams::check_wind`]: wind without body drag is [`PlantError::WindWithoutDrag`]).
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_plant::{PlantError, Quadrotor, QuadrotorParams, Wind};
+    /// use nalgebra::Vector3;
+    /// let gust = Wind::constant(Vector3::new(5.0, 0.0, 0.0))?;
+    /// assert!(matches!(
+    ///     Quadrotor::reference().try_with_wind(gust.clone()),
+    ///     Err(PlantError::WindWithoutDrag)
+    /// ));
+    /// let params = QuadrotorParams::reference().with_body_drag([0.1, 0.1, 0.2])?;
+    /// let plant = Quadrotor::new(params).try_with_wind(gust)?;
+    /// assert_eq!(plant.wind().velocity_world(0.0).x, 5.0);
+    /// # Ok::<(), PlantError>(())
+    /// ```
+    pub fn try_with_wind(self, wind: Wind) -> Result<Self, PlantError> {
+        self.params.check_wind(&wind)?;
+        Ok(self.with_wind(wind))
     }
 
     /// The same plant with an external force (world) and torque (body) added to the rotor

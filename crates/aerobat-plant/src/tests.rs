@@ -783,3 +783,30 @@ fn plants_are_send_sync_for_parallel_campaigns() {
     shareable(&plant);
     shareable(&plant.with_motor_lag(MotorLag::new(0.02).expect("valid")));
 }
+
+#[test]
+fn wind_without_drag_is_calm_air_and_refused_by_the_checked_builder() {
+    // The claim of `Wind`'s docs: without drag the wind changes nothing (same derivative) ...
+    let wind = Wind::constant(Vector3::new(5.0, -2.0, 1.0)).expect("finite wind");
+    let x = spinning_state(Vector3::new(0.3, -0.2, 0.5));
+    let u = Wrench::new(9.0, Vector3::new(0.01, -0.02, 0.005));
+    let calm = Quadrotor::reference();
+    let windy = Quadrotor::reference().with_wind(wind.clone());
+    assert_eq!(calm.derivative(1.0, &x, &u), windy.derivative(1.0, &x, &u));
+    // ... so the checked builder refuses it, and accepts it once there is drag, which it feels.
+    assert_eq!(
+        Quadrotor::reference().try_with_wind(wind.clone()).err(),
+        Some(PlantError::WindWithoutDrag)
+    );
+    let dragged = QuadrotorParams::reference()
+        .with_body_drag([0.1, 0.1, 0.2])
+        .expect("valid drag");
+    let plant = Quadrotor::new(dragged.clone())
+        .try_with_wind(wind)
+        .expect("drag lets the wind act");
+    assert_ne!(
+        plant.derivative(1.0, &x, &u),
+        Quadrotor::new(dragged).derivative(1.0, &x, &u)
+    );
+    assert!(Quadrotor::reference().try_with_wind(Wind::calm()).is_ok());
+}

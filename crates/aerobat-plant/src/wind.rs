@@ -300,6 +300,14 @@ enum WindKind {
 
 /// The wind velocity field, a deterministic function of time (uniform in space).
 ///
+/// Wind acts on the vehicle **only through its linear body drag**: the air-relative velocity
+/// enters the plant as the drag force −R·D·Rᵀ(v − w). A vehicle whose drag is zero — the
+/// reference vehicle ([`QuadrotorParams::reference`](crate::QuadrotorParams::reference)) and
+/// the scenario default — flies exactly as in calm air whatever the wind. Use
+/// [`Quadrotor::try_with_wind`](crate::Quadrotor::try_with_wind) (or
+/// [`QuadrotorParams::check_wind`](crate::QuadrotorParams::check_wind)) to refuse that
+/// combination.
+///
 /// # Example
 /// ```
 /// use aerobat_plant::Wind;
@@ -404,7 +412,8 @@ impl Wind {
         })
     }
 
-    /// `true` for no wind.
+    /// `true` for no wind (`Wind::calm()`; a constant wind of zero is not "calm" by this test,
+    /// it is a wind that happens to be zero).
     #[must_use]
     pub fn is_calm(&self) -> bool {
         matches!(self.kind, WindKind::Calm)

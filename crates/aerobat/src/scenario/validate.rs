@@ -213,6 +213,7 @@ fn plant_error(prefix: &str, err: &PlantError) -> ScenarioError {
         },
         PlantError::SingularGeometry { .. } => "layout",
         PlantError::InvalidLimits { .. } => "rotor_force_min",
+        PlantError::WindWithoutDrag => "drag",
     };
     ScenarioError::invalid(join(prefix, key), err.to_string())
 }
