@@ -56,15 +56,21 @@ const STEPS: &[Step] = &[
     Step {
         name: "features",
         slow: false,
-        // A controller-only user builds aerobat-flat without faer (`min-snap` off).
+        // A controller-only user builds aerobat-flat without faer (`min-snap` off), and a
+        // library user of the facade builds it without the CLI's dependencies (`cli` off).
         run: |root| {
             cargo(
                 root,
                 &["check", "-p", "aerobat-flat", "--no-default-features"],
                 &[],
+            )?;
+            cargo(
+                root,
+                &["check", "-p", "aerobat", "--no-default-features"],
+                &[],
             )
         },
-        hint: "code outside aerobat-flat's `min-snap` feature uses it; gate it with #[cfg(feature = \"min-snap\")]",
+        hint: "code outside aerobat-flat's `min-snap` or aerobat's `cli` feature uses it; gate it with #[cfg(feature = \"...\")]",
     },
     Step {
         name: "benches",

@@ -57,6 +57,31 @@ impl RigidBodyState {
         )
     }
 
+    /// The state that sits exactly on the reference sample: r = r_R, v = ṙ_R, R = R_R and
+    /// ω = ω̄_R (the reference's angular velocity is in reference coordinates, which are the
+    /// body coordinates when R = R_R). Every tracking error is zero; a moving-frame law started
+    /// here with its nominal initial thrust commands the nominal wrench.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_core::{ReferenceSample, RigidBodyState, standard_gravity};
+    /// use nalgebra::Vector3;
+    /// let sample = ReferenceSample::hover(0.0, Vector3::new(0.0, 0.0, 1.0), 0.3, standard_gravity());
+    /// let x = RigidBodyState::on_reference(&sample);
+    /// assert_eq!(x.position_world, *sample.position());
+    /// assert_eq!(x.world_from_body, sample.world_from_reference);
+    /// assert_eq!(x.omega_body, *sample.omega_reference());
+    /// ```
+    #[must_use]
+    pub fn on_reference(sample: &crate::ReferenceSample) -> Self {
+        Self::new(
+            *sample.position(),
+            *sample.velocity(),
+            sample.world_from_reference,
+            *sample.omega_reference(),
+        )
+    }
+
     /// The body thrust axis R·e_z in world coordinates.
     #[must_use]
     #[inline]

@@ -8,14 +8,18 @@
 //! [`RigidBodyState`], [`ReferenceSample`], [`Wrench`], the [`Plant`] and [`Controller`] traits)
 //! at the top level. The CLI's own layers are public too: [`scenario`] (TOML scenario files and
 //! the built-in scenarios), [`run`] (building and running a scenario), [`output`] (trace CSV,
-//! summary JSON, tables) and [`plot`] (SVG figures).
+//! summary JSON, tables) and [`plot`] (SVG figures), behind the default `cli` feature: with
+//! `default-features = false` the crate is the re-exports alone and builds none of the CLI's
+//! dependencies (clap, plotters, toml, csv, indicatif, anyhow, serde).
 //!
 //! # Example
 //! ```
+//! # #[cfg(feature = "cli")] {
 //! use aerobat::scenario::Scenario;
 //! let paper = Scenario::resolve("paper")?;
 //! assert_eq!(paper.initial_error.position.x, 1.0);
-//! # Ok::<(), aerobat::scenario::ScenarioError>(())
+//! # }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 /// nalgebra, re-exported: the vector and matrix types of every crate's API are this version's.
@@ -34,8 +38,13 @@ pub use aerobat_plant as plant;
 pub use aerobat_sim as sim;
 pub use aerobat_so3 as so3;
 
+#[cfg(feature = "cli")]
 pub mod commands;
+#[cfg(feature = "cli")]
 pub mod output;
+#[cfg(feature = "cli")]
 pub mod plot;
+#[cfg(feature = "cli")]
 pub mod run;
+#[cfg(feature = "cli")]
 pub mod scenario;
