@@ -1,5 +1,6 @@
 //! aerobat's developer tasks, std only: `cargo xtask verify [--quick]` runs a linear list of
-//! named checks (format, lints, tests, benches in test mode, docs, layering) and stops at the
+//! named checks (format, lints, tests, feature builds, the examples, benches in test mode, docs,
+//! layering) and stops at the
 //! first failure with a hint on how to fix it; `cargo xtask layers` runs only the mechanical
 //! check of the crate layering of DESIGN.md §2 / ARCHITECTURE.md; `cargo xtask bench` runs the
 //! criterion benchmarks and writes `target/bench-summary.json` and the tables of
@@ -71,6 +72,19 @@ const STEPS: &[Step] = &[
             )
         },
         hint: "code outside aerobat-flat's `min-snap` or aerobat's `cli` feature uses it; gate it with #[cfg(feature = \"...\")]",
+    },
+    Step {
+        name: "examples",
+        slow: false,
+        // The user-facing examples (the README's library section is the first) run to the end;
+        // each asserts its own tracking error.
+        run: |root| {
+            for example in ["plan_and_fly", "controller_in_your_loop"] {
+                cargo(root, &["run", "-p", "aerobat", "--example", example], &[])?;
+            }
+            Ok(())
+        },
+        hint: "an example of crates/aerobat/examples fails; run it with `cargo run -p aerobat --example <name>`",
     },
     Step {
         name: "benches",

@@ -15,6 +15,26 @@
 //! or panics in `evaluate`, and returns a typed [`ControlError`] (never NaN) on
 //! singular configurations ([`Thresholds`], [`BaselineThresholds`]) or non-finite input.
 //! Gravity is the reference sample's `gravity_world`.
+//!
+//! # Example
+//! The dynamic feedback on a hover reference, started exactly on it: the error is zero, so the
+//! command is the nominal wrench (the weight, no torque). Everything comes from this crate's
+//! re-exports (the core types, nalgebra).
+//! ```
+//! use aerobat_control::nalgebra::{Matrix3, Vector3};
+//! use aerobat_control::{Controller, DynamicFeedback, DynamicGains, ReferenceSample};
+//! use aerobat_control::{RigidBodyParams, RigidBodyState, standard_gravity};
+//! use approx::assert_relative_eq;
+//! let params = RigidBodyParams::new(0.8, Matrix3::from_diagonal(&Vector3::new(0.01, 0.01, 0.02)))?;
+//! let law = DynamicFeedback::new(params, DynamicGains::default());
+//! let reference = ReferenceSample::hover(0.0, Vector3::new(0.0, 0.0, 1.0), 0.0, standard_gravity());
+//! let x = RigidBodyState::on_reference(&reference);
+//! let z = law.initial_state(0.0, &x, &reference);
+//! let out = law.evaluate(0.0, &x, &z, &reference)?;
+//! assert_relative_eq!(out.wrench.thrust, 0.8 * 9.81, epsilon = 1e-12);
+//! assert_relative_eq!(out.wrench.torque_body, Vector3::zeros(), epsilon = 1e-12);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 /// The core types this crate's API takes and returns (the [`Controller`] seam, its inputs and
 /// outputs), re-exported so a controller-only user needs no `aerobat-core` dependency of their

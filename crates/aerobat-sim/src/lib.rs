@@ -15,6 +15,30 @@
 //!
 //! Failures never panic: a run stops with a typed [`SimError`] carrying the time and the cause,
 //! and the trace up to that instant is kept in the sink.
+//!
+//! # Example
+//! The reference quadrotor under the dynamic feedback, 0.5 m off a hover reference, in the
+//! sampled-data loop (RK4 at 1 kHz, controller at 500 Hz): the error decays with the designed
+//! poles (all at −1.5 rad/s by default).
+//! ```
+//! use aerobat_control::{DynamicFeedback, DynamicGains};
+//! use aerobat_flat::{FlatReference, Heading, Hover};
+//! use aerobat_plant::Quadrotor;
+//! use aerobat_sim::nalgebra::Vector3;
+//! use aerobat_sim::{Reference, RigidBodyState, SimConfig, Simulation};
+//! let plant = Quadrotor::reference();
+//! let law = DynamicFeedback::new(*plant.params().rigid_body(), DynamicGains::default());
+//! let fixed = Heading::Fixed { direction_world: Vector3::x() };
+//! let reference = FlatReference::new(Hover::new(Vector3::new(0.0, 0.0, 1.0)), fixed, aerobat_core::standard_gravity())?;
+//! let mut x0 = RigidBodyState::on_reference(&reference.sample(0.0)?);
+//! x0.position_world.x += 0.5;
+//! let config = SimConfig::new(1e-3, 20.0).with_control_period(2e-3);
+//! let (trace, report) = Simulation::new(plant, law, reference, x0, config)?.run_collect();
+//! assert!(report.is_completed());
+//! let metrics = report.metrics.expect("completed");
+//! assert!(metrics.final_position_error < 1e-3 && trace.len() > 1000);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 /// The seams this crate integrates and the core types of its API, re-exported so a user needs no
 /// `aerobat-core` dependency of their own.

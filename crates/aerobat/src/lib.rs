@@ -48,3 +48,9 @@ pub mod plot;
 pub mod run;
 #[cfg(feature = "cli")]
 pub mod scenario;
+
+/// The README's code blocks, compiled and run as doc tests (its library section is
+/// `examples/plan_and_fly.rs`, which `tests/readme.rs` checks word for word).
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;
