@@ -127,6 +127,86 @@ impl Campaign {
         }))
     }
 
+    /// Calls `run(index, rng)` for every index, in parallel, and hands each result to `consume`
+    /// on the calling thread **in index order**, holding at most `chunk` results at a time: the
+    /// runs go in chunks of `chunk` consecutive indices, each chunk in parallel, its results
+    /// consumed in order before the next one starts. Memory is bounded by the chunk whatever the
+    /// number of runs, and what `consume` sees is the same for a seed whatever the thread count.
+    ///
+    /// `consume` returns `Ok(true)` to go on, `Ok(false)` to stop after this result (the runs
+    /// consumed so far are complete; nothing after them is started once the current chunk is
+    /// done), or an error, which stops the campaign and is returned. Returns how many results
+    /// were consumed.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_sim::Campaign;
+    /// use aerobat_sim::random::uniform01;
+    /// let mut seen = Vec::new();
+    /// let done = Campaign::new(10, 3).with_threads(2).for_each_in_order(
+    ///     |_, rng| uniform01(rng),
+    ///     4,
+    ///     |index, value| { seen.push((index, value)); Ok::<_, ()>(index < 6) },
+    ///     None,
+    /// )?;
+    /// assert_eq!(done, Ok(7)); // stopped after index 6
+    /// let all = Campaign::new(10, 3).with_threads(1).map(|_, rng| uniform01(rng), None)?;
+    /// assert!(seen.iter().all(|&(i, v)| all[i] == v));
+    /// # Ok::<(), aerobat_sim::SimError>(())
+    /// ```
+    pub fn for_each_in_order<T, E, F, C>(
+        &self,
+        run: F,
+        chunk: usize,
+        mut consume: C,
+        progress: Option<Progress<'_>>,
+    ) -> Result<Result<usize, E>, SimError>
+    where
+        T: Send,
+        F: Fn(usize, &mut Xoshiro256PlusPlus) -> T + Sync,
+        C: FnMut(usize, T) -> Result<bool, E>,
+    {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(self.threads)
+            .build()
+            .map_err(|e| SimError::ThreadPool {
+                message: e.to_string(),
+            })?;
+        let chunk = chunk.max(1);
+        let total = self.runs;
+        let master_seed = self.master_seed;
+        let done = AtomicUsize::new(0);
+        let mut consumed = 0;
+        let mut start = 0;
+        while start < total {
+            let end = start.saturating_add(chunk).min(total);
+            let results: Vec<T> = pool.install(|| {
+                (start..end)
+                    .into_par_iter()
+                    .map(|index| {
+                        let mut rng = run_rng(master_seed, index);
+                        let result = run(index, &mut rng);
+                        let finished = done.fetch_add(1, Ordering::Relaxed) + 1;
+                        if let Some(callback) = progress {
+                            callback(finished, total);
+                        }
+                        result
+                    })
+                    .collect()
+            });
+            for (index, result) in (start..end).zip(results) {
+                consumed += 1;
+                match consume(index, result) {
+                    Ok(true) => {}
+                    Ok(false) => return Ok(Ok(consumed)),
+                    Err(e) => return Ok(Err(e)),
+                }
+            }
+            start = end;
+        }
+        Ok(Ok(consumed))
+    }
+
     /// Runs simulations (the closure builds and runs one from its generator) and aggregates them.
     ///
     /// # Example

@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use aerobat_sim::{Aggregate, Campaign, Percentiles, RunReport};
+use aerobat_sim::{Campaign, Percentiles, RunReport};
 use nalgebra::Vector3;
 
 use crate::output::{self, CompareRow, OutputError, Recorder, Summary};
@@ -80,8 +80,14 @@ fn fly_prepared(
         .into());
     }
     let rows = std::mem::take(&mut recorder.rows);
-    drop(recorder.into_csv());
-    let mut files = vec![dir.join("trace.csv"), dir.join("summary.json")];
+    let trace_path = dir.join("trace.csv");
+    if let Some(csv) = recorder.into_csv() {
+        let file = csv
+            .into_inner()
+            .map_err(|e| OutputError::io(&trace_path, e))?;
+        file.commit()?;
+    }
+    let mut files = vec![trace_path, dir.join("summary.json")];
     output::write_json(&dir.join("summary.json"), &summary)?;
     if plots {
         files.extend(plot::write_run_plots(
@@ -186,8 +192,10 @@ pub fn compare(
         dir.join("compare.svg"),
     ];
     output::write_compare_csv(&files[0], &rows)?;
-    std::fs::write(&files[1], output::compare_markdown(&title, &rows))
-        .map_err(|e| OutputError::io(&files[1], e))?;
+    output::write_atomic(
+        &files[1],
+        output::compare_markdown(&title, &rows).as_bytes(),
+    )?;
     let series: Vec<CompareSeries<'_>> = traces
         .iter()
         .map(|(k, r)| CompareSeries {
@@ -199,15 +207,32 @@ pub fn compare(
     Ok(Comparison { rows, dir, files })
 }
 
+/// The most runs a campaign accepts. Runs are streamed to `runs.csv` as they finish, but the
+/// summary's percentiles are exact nearest-rank ones over every completed run, so the campaign
+/// keeps four numbers (32 bytes) per run: at most 32 MB at this limit, and `runs.csv` of about
+/// 300 bytes a run (300 MB).
+pub const MAX_RUNS: usize = 1_000_000;
+
+/// The most worker threads a campaign starts. Each is an OS thread with its own stack; past the
+/// number of cores more threads only add switching, and tens of thousands take minutes to start.
+pub const MAX_THREADS: usize = 256;
+
+/// Runs computed in parallel before their rows are written in index order: bounds what is held
+/// in memory whatever `--runs` is, and how much is lost to a kill -9.
+const CAMPAIGN_CHUNK: usize = 256;
+
 /// Campaign settings from the command line.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Default)]
 pub struct CampaignOptions {
-    /// Number of runs (None = the scenario's `campaign.runs`).
+    /// Number of runs (None = the scenario's `campaign.runs`), at most [`MAX_RUNS`].
     pub runs: Option<usize>,
     /// Master seed (None = the scenario's `campaign.seed`).
     pub seed: Option<u64>,
-    /// Worker threads (0 = one per core).
+    /// Worker threads (0 = one per core), at most [`MAX_THREADS`].
     pub threads: usize,
+    /// Set (e.g. by a signal handler) to stop the campaign: the runs finished so far are
+    /// written, and the summary says `"interrupted": true`.
+    pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 /// One run of a campaign, as written to `runs.csv`.
@@ -240,6 +265,11 @@ pub struct CampaignSummary {
     pub successes: usize,
     /// successes / runs.
     pub success_rate: f64,
+    /// The runs asked for (equal to `runs` unless interrupted).
+    pub runs_requested: usize,
+    /// Stopped by a signal before every run was done: the statistics are over the `runs` that
+    /// finished (runs 0..runs, in index order).
+    pub interrupted: bool,
     /// The success threshold, m.
     pub success_error: f64,
     /// Percentiles of the max position error over completed runs, m.
@@ -321,20 +351,43 @@ impl CampaignSummary {
 }
 
 /// `aerobat campaign`: Monte Carlo over the scenario's `[campaign]` perturbations; writes
-/// `runs.csv` (one line per run) and `campaign.json` to `dir` (default
-/// `out/<scenario>-<controller>-campaign`). `progress(done, total)` is called after each run.
+/// `runs.csv` (one line per run, streamed in run order as the runs finish) and `campaign.json`
+/// to `dir` (default `out/<scenario>-<controller>-campaign`). `progress(done, total)` is called
+/// after each run. Both files are written under temporary names and renamed when complete
+/// ([`output::PendingFile`]); when `options.stop` is set the finished runs are kept and the
+/// summary says `interrupted`.
+///
+/// The summary's percentiles are exact (nearest rank over every completed run): the campaign
+/// keeps the four summarized metrics of each run, not the runs, which bounds it by [`MAX_RUNS`].
 pub fn campaign(
     scenario: Scenario,
     overrides: Overrides,
     options: CampaignOptions,
     dir: Option<&Path>,
     progress: Option<&(dyn Fn(usize, usize) + Sync)>,
-) -> Result<(CampaignSummary, Vec<CampaignRun>, PathBuf), CommandError> {
+) -> Result<(CampaignSummary, PathBuf), CommandError> {
     let prepared = Prepared::new(scenario, overrides)?;
     let spec = prepared.scenario.campaign;
     let runs = options.runs.unwrap_or(spec.runs);
     if runs == 0 {
         return Err(ScenarioError::invalid("--runs", "must be at least 1").into());
+    }
+    if runs > MAX_RUNS {
+        return Err(ScenarioError::invalid(
+            "--runs",
+            format!("at most {MAX_RUNS} runs (the summary keeps 32 bytes per run), got {runs}"),
+        )
+        .into());
+    }
+    if options.threads > MAX_THREADS {
+        return Err(ScenarioError::invalid(
+            "--threads",
+            format!(
+                "at most {MAX_THREADS} (0 = one per core), got {}",
+                options.threads
+            ),
+        )
+        .into());
     }
     let seed = options.seed.unwrap_or(spec.seed);
     let dir = dir.map_or_else(
@@ -347,10 +400,18 @@ pub fn campaign(
         Path::to_path_buf,
     );
     output::create_dir(&dir)?;
+    let csv_path = dir.join("runs.csv");
+    let mut csv = csv::Writer::from_writer(output::PendingFile::create(&csv_path)?);
+    csv.write_record(RUNS_COLUMNS)
+        .map_err(|e| OutputError::io(&csv_path, e))?;
     let start = Instant::now();
     let campaign = Campaign::new(runs, seed).with_threads(options.threads);
-    let results = campaign
-        .map(
+    let mut stats = CampaignStats::default();
+    let stopped = |stop: Option<&std::sync::atomic::AtomicBool>| {
+        stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed))
+    };
+    campaign
+        .for_each_in_order(
             |index, rng| {
                 // The generator's type is the campaign's; the draws are aerobat-sim's helpers.
                 use aerobat_sim::random::{in_ball, relative, uniform};
@@ -370,49 +431,95 @@ pub fn campaign(
                         Vector3::zeros()
                     },
                 };
+                // A run that starts after a stop request is skipped (it is never written).
+                if stopped(options.stop.as_deref()) {
+                    return None;
+                }
                 let report = prepared.run_perturbed(&perturbation, &mut ());
-                (index, perturbation, report)
+                let success = report.is_completed()
+                    && report
+                        .metrics
+                        .is_some_and(|m| m.final_position_error < spec.success_error);
+                Some(CampaignRun {
+                    index,
+                    perturbation,
+                    report,
+                    success,
+                })
+            },
+            CAMPAIGN_CHUNK,
+            |_, run| {
+                let Some(run) = run else {
+                    return Ok(false);
+                };
+                write_run(&mut csv, &run).map_err(|e| OutputError::io(&csv_path, e))?;
+                stats.add(&run);
+                Ok::<_, OutputError>(!stopped(options.stop.as_deref()))
             },
             progress,
         )
-        .map_err(|e| ScenarioError::invalid("--threads", e.to_string()))?;
+        .map_err(|e| ScenarioError::invalid("--threads", e.to_string()))??;
+    // Runs 0..stats.runs are written; a stop leaves fewer than asked.
     let wall = start.elapsed().as_secs_f64();
-    let runs_out: Vec<CampaignRun> = results
-        .into_iter()
-        .map(|(index, perturbation, report)| {
-            let success = report.is_completed()
-                && report
-                    .metrics
-                    .is_some_and(|m| m.final_position_error < spec.success_error);
-            CampaignRun {
-                index,
-                perturbation,
-                report,
-                success,
-            }
-        })
-        .collect();
-    let reports: Vec<RunReport> = runs_out.iter().map(|r| r.report.clone()).collect();
-    let aggregate = Aggregate::from_reports(&reports);
-    let successes = runs_out.iter().filter(|r| r.success).count();
+    let done = stats.runs;
+    let interrupted = done < runs;
+    let successes = stats.successes;
     let summary = CampaignSummary {
         scenario: prepared.scenario.name.clone(),
         controller: prepared.controller.name().to_string(),
-        runs,
+        runs: done,
         seed,
-        completed: aggregate.completed,
+        completed: stats.completed,
         successes,
-        success_rate: successes as f64 / runs as f64,
+        success_rate: if done == 0 {
+            0.0
+        } else {
+            successes as f64 / done as f64
+        },
+        runs_requested: runs,
+        interrupted,
         success_error: spec.success_error,
-        max_position_error: aggregate.max_position_error.map(Into::into),
-        final_position_error: aggregate.final_position_error.map(Into::into),
-        rms_position_error: aggregate.rms_position_error.map(Into::into),
-        saturated_time: aggregate.saturated_time.map(Into::into),
+        max_position_error: Percentiles::from_values(&stats.max_position_error).map(Into::into),
+        final_position_error: Percentiles::from_values(&stats.final_position_error).map(Into::into),
+        rms_position_error: Percentiles::from_values(&stats.rms_position_error).map(Into::into),
+        saturated_time: Percentiles::from_values(&stats.saturated_time).map(Into::into),
         wall_time_s: wall,
     };
-    write_runs_csv(&dir.join("runs.csv"), &runs_out)?;
+    let pending = csv
+        .into_inner()
+        .map_err(|e| OutputError::io(&csv_path, e.error()))?;
+    pending.commit()?;
     output::write_json(&dir.join("campaign.json"), &summary)?;
-    Ok((summary, runs_out, dir))
+    Ok((summary, dir))
+}
+
+/// What the summary of a campaign needs from its runs: counts, and the four summarized metrics
+/// of every completed run (for exact percentiles).
+#[derive(Debug, Default)]
+struct CampaignStats {
+    runs: usize,
+    completed: usize,
+    successes: usize,
+    max_position_error: Vec<f64>,
+    final_position_error: Vec<f64>,
+    rms_position_error: Vec<f64>,
+    saturated_time: Vec<f64>,
+}
+
+impl CampaignStats {
+    fn add(&mut self, run: &CampaignRun) {
+        self.runs += 1;
+        self.successes += usize::from(run.success);
+        if run.report.is_completed()
+            && let Some(m) = run.report.metrics
+        {
+            self.completed += 1;
+            self.max_position_error.push(m.max_position_error);
+            self.final_position_error.push(m.final_position_error);
+            self.rms_position_error.push(m.rms_position_error);
+            self.saturated_time.push(m.saturated_time);
+        }
+    }
 }
 
 /// The columns of `runs.csv`.
@@ -442,49 +549,43 @@ pub const RUNS_COLUMNS: [&str; 23] = [
     "saturated_time",
 ];
 
-fn write_runs_csv(path: &Path, runs: &[CampaignRun]) -> Result<(), OutputError> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| OutputError::io(path, e))?;
-    w.write_record(RUNS_COLUMNS)
-        .map_err(|e| OutputError::io(path, e))?;
-    for r in runs {
-        let q = &r.perturbation;
-        let m = r.report.metrics.as_ref();
-        let f = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
-        let e = r.report.error();
-        let record = [
-            r.index.to_string(),
-            if r.report.is_completed() {
-                "completed"
-            } else {
-                "failed"
-            }
-            .to_string(),
-            r.success.to_string(),
-            f(e.and_then(|e| e.stage_t())),
-            e.map_or(String::new(), ToString::to_string),
-            q.mass_scale.to_string(),
-            q.inertia_scale.to_string(),
-            q.arm_length_scale.to_string(),
-            q.torque_coefficient_scale.to_string(),
-            q.position.x.to_string(),
-            q.position.y.to_string(),
-            q.position.z.to_string(),
-            q.delta.to_string(),
-            q.tilt.to_string(),
-            q.wind.x.to_string(),
-            q.wind.y.to_string(),
-            q.wind.z.to_string(),
-            f(m.map(|m| m.max_position_error)),
-            f(m.map(|m| m.rms_position_error)),
-            f(m.map(|m| m.final_position_error)),
-            f(m.map(|m| m.min_free_fall_margin)),
-            f(m.map(|m| m.min_singularity_margin)),
-            f(m.map(|m| m.saturated_time)),
-        ];
-        w.write_record(record)
-            .map_err(|e| OutputError::io(path, e))?;
-    }
-    w.flush().map_err(|e| OutputError::io(path, e))
+/// Writes one run's line of `runs.csv` (columns [`RUNS_COLUMNS`]).
+fn write_run<W: std::io::Write>(w: &mut csv::Writer<W>, r: &CampaignRun) -> csv::Result<()> {
+    let q = &r.perturbation;
+    let m = r.report.metrics.as_ref();
+    let f = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+    let e = r.report.error();
+    let record = [
+        r.index.to_string(),
+        if r.report.is_completed() {
+            "completed"
+        } else {
+            "failed"
+        }
+        .to_string(),
+        r.success.to_string(),
+        f(e.and_then(|e| e.stage_t())),
+        e.map_or(String::new(), ToString::to_string),
+        q.mass_scale.to_string(),
+        q.inertia_scale.to_string(),
+        q.arm_length_scale.to_string(),
+        q.torque_coefficient_scale.to_string(),
+        q.position.x.to_string(),
+        q.position.y.to_string(),
+        q.position.z.to_string(),
+        q.delta.to_string(),
+        q.tilt.to_string(),
+        q.wind.x.to_string(),
+        q.wind.y.to_string(),
+        q.wind.z.to_string(),
+        f(m.map(|m| m.max_position_error)),
+        f(m.map(|m| m.rms_position_error)),
+        f(m.map(|m| m.final_position_error)),
+        f(m.map(|m| m.min_free_fall_margin)),
+        f(m.map(|m| m.min_singularity_margin)),
+        f(m.map(|m| m.saturated_time)),
+    ];
+    w.write_record(record)
 }
 
 /// `aerobat list`: one line per built-in scenario and per controller kind.

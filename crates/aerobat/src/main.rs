@@ -9,6 +9,8 @@
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use aerobat::commands::{self, CampaignOptions};
 use aerobat::run::Overrides;
@@ -21,7 +23,10 @@ Exit status:
   0    success (also when standard output is closed early, e.g. `aerobat list | head -1`)
   1    invalid scenario, option or output (a full disk or device, a busy output folder)
   2    command-line usage error
-  3    a flight failed (`fly`: its trace and summary up to the failure are written)";
+  3    a flight failed (`fly`: its trace and summary up to the failure are written)
+  130  `campaign` stopped by SIGINT (Ctrl-C): the finished runs and a summary marked
+       \"interrupted\" are written
+  143  `campaign` stopped by SIGTERM (as for 130)";
 
 /// Quadrotor tracking on SO(3) with the moving-frame controllers of Konz & Rudolph.
 #[derive(Debug, Parser)]
@@ -83,13 +88,15 @@ enum Command {
     Campaign {
         /// A built-in scenario name or a path to a .toml file.
         scenario: String,
-        /// Number of runs (default: campaign.runs of the scenario).
+        /// Number of runs (default: campaign.runs of the scenario), at most 1000000 (the summary's
+        /// exact percentiles keep 32 bytes per run).
         #[arg(long, short = 'n', value_name = "N")]
         runs: Option<usize>,
         /// Master seed (default: campaign.seed); runs are identical for a seed whatever the thread count.
         #[arg(long, value_name = "S")]
         seed: Option<u64>,
-        /// Worker threads (0 = one per core).
+        /// Worker threads, 0 = one per core; at most 256 (each is an OS thread; more than the
+        /// cores only adds switching, and tens of thousands take minutes to start).
         #[arg(long, value_name = "T", default_value_t = 0)]
         threads: usize,
         /// Controller (default: the scenario's).
@@ -106,6 +113,43 @@ fn parse_kind(s: &str) -> Result<ControllerKind, String> {
 
 fn load(scenario: &str) -> anyhow::Result<Scenario> {
     Scenario::resolve(scenario).map_err(|e| anyhow::anyhow!("scenario {scenario}: {e}"))
+}
+
+/// SIGINT and SIGTERM as flags: the campaign polls `stop` between runs, finishes the runs under
+/// way, writes what completed and exits 130 (SIGINT) or 143 (SIGTERM). A second signal while
+/// stopping ends the process at once with the same status.
+struct Signals {
+    stop: Arc<AtomicBool>,
+    terminated: Arc<AtomicBool>,
+}
+
+impl Signals {
+    fn register() -> anyhow::Result<Self> {
+        use signal_hook::consts::{SIGINT, SIGTERM};
+        use signal_hook::flag;
+        let stop = Arc::new(AtomicBool::new(false));
+        let terminated = Arc::new(AtomicBool::new(false));
+        let register = || -> std::io::Result<()> {
+            // Registered first, so it sees the flag as it was before this signal set it.
+            flag::register_conditional_shutdown(SIGINT, 130, Arc::clone(&stop))?;
+            flag::register_conditional_shutdown(SIGTERM, 143, Arc::clone(&stop))?;
+            flag::register(SIGINT, Arc::clone(&stop))?;
+            flag::register(SIGTERM, Arc::clone(&stop))?;
+            flag::register(SIGTERM, Arc::clone(&terminated))?;
+            Ok(())
+        };
+        register().map_err(|e| anyhow::anyhow!("cannot install the signal handlers: {e}"))?;
+        Ok(Self { stop, terminated })
+    }
+
+    /// 143 after SIGTERM, 130 after SIGINT (128 + the signal number, as shells report).
+    fn exit_code(&self) -> ExitCode {
+        if self.terminated.load(Ordering::Relaxed) {
+            ExitCode::from(143)
+        } else {
+            ExitCode::from(130)
+        }
+    }
 }
 
 /// Standard output was closed by its reader (`aerobat list | head -1`): nothing more to say.
@@ -243,20 +287,30 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 dt: run.dt,
                 duration: run.duration,
             };
+            let signals = Signals::register()?;
             let options = CampaignOptions {
                 runs,
                 seed,
                 threads,
+                stop: Some(Arc::clone(&signals.stop)),
             };
             let result =
                 commands::campaign(s, overrides, options, run.out.as_deref(), Some(&progress));
             bar.finish_and_clear();
-            let (summary, _, dir) = result.map_err(|e| anyhow::anyhow!("{scenario}: {e}"))?;
-            emit(&format!(
+            let (summary, dir) = result.map_err(|e| anyhow::anyhow!("{scenario}: {e}"))?;
+            let printed = emit(&format!(
                 "{}  wrote           {}/{{runs.csv, campaign.json}}\n",
                 summary.human(),
                 dir.display()
-            ))?;
+            ));
+            if summary.interrupted {
+                warn(&format!(
+                    "interrupted after {} of {} runs; runs.csv and campaign.json hold those",
+                    summary.runs, summary.runs_requested
+                ));
+                return Ok(signals.exit_code());
+            }
+            printed?;
             Ok(ExitCode::SUCCESS)
         }
     }

@@ -342,17 +342,95 @@ pub fn create_dir(dir: &Path) -> Result<(), OutputError> {
     std::fs::create_dir_all(dir).map_err(|e| OutputError::io(dir, e))
 }
 
-/// Opens `dir/trace.csv` as a CSV trace writer.
-pub fn trace_writer(dir: &Path) -> Result<CsvTraceWriter<BufWriter<File>>, OutputError> {
+/// Opens `dir/trace.csv` as a CSV trace writer, under its temporary name until
+/// [`PendingFile::commit`] ([`CsvTraceWriter::into_inner`] gives the file back).
+pub fn trace_writer(dir: &Path) -> Result<CsvTraceWriter<PendingFile>, OutputError> {
     let path = dir.join("trace.csv");
-    let file = File::create(&path).map_err(|e| OutputError::io(&path, e))?;
-    CsvTraceWriter::new(BufWriter::new(file)).map_err(|e| OutputError::io(&path, e))
+    let file = PendingFile::create(&path)?;
+    CsvTraceWriter::new(file).map_err(|e| OutputError::io(&path, e))
 }
 
-/// Writes `value` as pretty JSON to `path`.
+/// Writes `value` as pretty JSON to `path`, atomically ([`write_atomic`]).
 pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), OutputError> {
     let text = serde_json::to_string_pretty(value).map_err(|e| OutputError::io(path, e))?;
-    std::fs::write(path, text + "\n").map_err(|e| OutputError::io(path, e))
+    write_atomic(path, (text + "\n").as_bytes())
+}
+
+/// Writes `bytes` to `path` through a [`PendingFile`]: `path` appears complete or not at all.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let mut file = PendingFile::create(path)?;
+    file.write_all(bytes)
+        .map_err(|e| OutputError::io(path, e))?;
+    file.commit()
+}
+
+/// A file written under a temporary name in its final folder (`.<name>.partial`) and renamed
+/// to its name by [`PendingFile::commit`] once flushed and synced; dropped uncommitted (an
+/// error, a panic), the temporary file is removed. A reader never sees a half-written file
+/// under the final name, and a full disk leaves no file that looks complete.
+#[derive(Debug)]
+pub struct PendingFile {
+    path: PathBuf,
+    partial: PathBuf,
+    file: Option<BufWriter<File>>,
+}
+
+impl PendingFile {
+    /// Creates the temporary file for `path`.
+    pub fn create(path: &Path) -> Result<Self, OutputError> {
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let partial = path.with_file_name(format!(".{name}.partial"));
+        let file = File::create(&partial).map_err(|e| OutputError::io(&partial, e))?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            partial,
+            file: Some(BufWriter::new(file)),
+        })
+    }
+
+    /// The final path.
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Flushes, syncs and renames the file to its final name.
+    pub fn commit(mut self) -> Result<(), OutputError> {
+        let file = self.file.take().expect("a pending file is committed once");
+        let file = file
+            .into_inner()
+            .map_err(|e| OutputError::io(&self.path, e.error()))?;
+        file.sync_all()
+            .map_err(|e| OutputError::io(&self.path, e))?;
+        std::fs::rename(&self.partial, &self.path).map_err(|e| OutputError::io(&self.path, e))
+    }
+}
+
+impl Write for PendingFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.file
+            .as_mut()
+            .expect("writes happen before commit")
+            .write(buf)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file
+            .as_mut()
+            .expect("writes happen before commit")
+            .flush()
+    }
+}
+
+impl Drop for PendingFile {
+    fn drop(&mut self) {
+        if self.file.take().is_some() {
+            let _ = std::fs::remove_file(&self.partial);
+        }
+    }
 }
 
 /// One line of the comparison table.
@@ -508,7 +586,7 @@ pub fn compare_text(rows: &[CompareRow]) -> String {
 
 /// Writes the comparison table as CSV.
 pub fn write_compare_csv(path: &Path, rows: &[CompareRow]) -> Result<(), OutputError> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| OutputError::io(path, e))?;
+    let mut w = csv::Writer::from_writer(PendingFile::create(path)?);
     w.write_record(COMPARE_COLUMNS)
         .map_err(|e| OutputError::io(path, e))?;
     for r in rows {
@@ -527,7 +605,9 @@ pub fn write_compare_csv(path: &Path, rows: &[CompareRow]) -> Result<(), OutputE
         ])
         .map_err(|e| OutputError::io(path, e))?;
     }
-    w.flush().map_err(|e| OutputError::io(path, e))
+    w.into_inner()
+        .map_err(|e| OutputError::io(path, e.error()))?
+        .commit()
 }
 
 /// The default output folder of a command: `out/<scenario>-<suffix>`.

@@ -79,3 +79,182 @@ fn help_lists_the_exit_codes() {
         );
     }
 }
+
+#[test]
+fn campaign_run_counts_and_threads_beyond_the_limits_are_refused() {
+    let dir = common::tmp_dir("campaign-limits");
+    for (flag, value, words) in [
+        ("--runs", "18446744073709551615", "at most 1000000"),
+        ("--runs", "1000001", "at most 1000000"),
+        ("--threads", "100000", "at most 256"),
+    ] {
+        let out = common::aerobat(&[
+            "campaign",
+            "hover",
+            flag,
+            value,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(1), "{flag} {value}: {}", out.stderr);
+        assert!(out.stderr.contains(flag), "{flag} {value}: {}", out.stderr);
+        assert!(out.stderr.contains(words), "{flag} {value}: {}", out.stderr);
+        assert!(!out.stderr.contains("panicked"), "{}", out.stderr);
+        assert!(!dir.exists(), "{flag} {value}: output written");
+    }
+}
+
+/// The lines of `runs.csv` in `dir`, each checked to have every column.
+fn complete_rows(dir: &std::path::Path) -> Vec<String> {
+    let csv = std::fs::read_to_string(dir.join("runs.csv")).expect("runs.csv");
+    let lines: Vec<String> = csv.lines().map(str::to_owned).collect();
+    let columns = lines[0].split(',').count();
+    assert_eq!(columns, 23);
+    for (i, l) in lines.iter().enumerate().skip(1) {
+        assert!(l.split(',').count() >= columns, "row {i} is cut: {l}");
+        assert!(
+            l.starts_with(&format!("{},", i - 1)),
+            "row {i} out of order: {l}"
+        );
+    }
+    lines
+}
+
+#[test]
+fn sigint_during_a_campaign_keeps_the_finished_runs() {
+    for (signal, code) in [("-INT", 130), ("-TERM", 143)] {
+        let dir = common::tmp_dir(&format!("campaign-signal{signal}"));
+        let child = Command::new(BIN)
+            .args([
+                "campaign",
+                "hover",
+                "--runs",
+                "100000",
+                "--threads",
+                "2",
+                "--duration",
+                "1",
+                "--dt",
+                "0.004",
+                "--out",
+                dir.to_str().unwrap(),
+            ])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("the aerobat binary runs");
+        // Wait until runs are being written (the partial file has rows), then signal.
+        let partial = dir.join(".runs.csv.partial");
+        let started = std::time::Instant::now();
+        while std::fs::metadata(&partial).map_or(0, |m| m.len()) < 20_000 {
+            assert!(started.elapsed().as_secs() < 60, "no runs written in 60 s");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        let status = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .expect("kill runs");
+        assert!(status.success());
+        let out = child.wait_with_output().expect("the campaign ends");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{signal}: {stderr}");
+        assert!(stderr.contains("interrupted after"), "{stderr}");
+        assert!(!partial.exists(), "the partial file is left behind");
+        let rows = complete_rows(&dir);
+        let summary: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join("campaign.json")).expect("campaign.json"),
+        )
+        .expect("JSON");
+        assert_eq!(summary["interrupted"], true, "{summary}");
+        assert_eq!(summary["runs_requested"], 100000);
+        let done = summary["runs"].as_u64().expect("runs") as usize;
+        assert!(done > 0 && done < 100000, "{summary}");
+        assert_eq!(rows.len() - 1, done, "runs.csv and the summary disagree");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
+
+/// A small tmpfs at `dir` (CI runs as root), or `None` where this user may not mount.
+fn small_tmpfs(dir: &std::path::Path, size: &str) -> Option<()> {
+    std::fs::create_dir_all(dir).expect("mount point");
+    let status = Command::new("mount")
+        .args(["-t", "tmpfs", "-o", &format!("size={size}"), "none"])
+        .arg(dir)
+        .stderr(Stdio::null())
+        .status()
+        .ok()?;
+    status.success().then_some(())
+}
+
+#[test]
+fn a_full_disk_leaves_no_file_that_looks_complete() {
+    let mount = common::tmp_dir("full-disk");
+    if small_tmpfs(&mount, "48k").is_none() {
+        // Not root (CI is): the same path is exercised by the closed-stdout and /dev/full
+        // tests for the printing side only.
+        eprintln!("skipped: cannot mount a tmpfs as this user");
+        return;
+    }
+    let dir = mount.join("out");
+    let campaign = common::aerobat(&[
+        "campaign",
+        "hover",
+        "--runs",
+        "2000",
+        "--duration",
+        "0.2",
+        "--dt",
+        "0.01",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let fly = common::aerobat(&["fly", "paper", "--out", mount.join("fly").to_str().unwrap()]);
+    let left: Vec<String> = walk(&mount);
+    Command::new("umount")
+        .arg(&mount)
+        .status()
+        .expect("umount runs");
+    assert_eq!(campaign.status.code(), Some(1), "{}", campaign.stderr);
+    assert!(
+        campaign.stderr.contains("No space left on device"),
+        "{}",
+        campaign.stderr
+    );
+    assert!(!campaign.stderr.contains("panicked"), "{}", campaign.stderr);
+    assert_eq!(fly.status.code(), Some(1), "{}", fly.stderr);
+    assert!(
+        fly.stderr.contains("No space left on device"),
+        "{}",
+        fly.stderr
+    );
+    assert!(
+        left.iter()
+            .all(|f| !f.ends_with("runs.csv") && !f.ends_with("campaign.json")),
+        "campaign files left on a full disk: {left:?}"
+    );
+    assert!(
+        left.iter().all(|f| !f.ends_with(".partial")),
+        "partial files left: {left:?}"
+    );
+    assert!(
+        left.iter()
+            .all(|f| !f.ends_with("summary.json") && !f.ends_with("trace.csv")),
+        "fly files left on a full disk: {left:?}"
+    );
+}
+
+/// Every file under `dir`.
+fn walk(dir: &std::path::Path) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
+            if e.path().is_dir() {
+                stack.push(e.path());
+            } else {
+                out.push(e.path().display().to_string());
+            }
+        }
+    }
+    out
+}
