@@ -65,7 +65,7 @@ fn fly_prepared(
     dir: &Path,
     plots: bool,
 ) -> Result<(Flight, Vec<aerobat_sim::TraceRow>), CommandError> {
-    output::create_dir(dir)?;
+    let _lock = output::lock_dir(dir)?;
     let csv = output::trace_writer(dir)?;
     let mut recorder = Recorder::new(Some(csv), expected_rows(prepared), output::PLOT_ROWS);
     let start = Instant::now();
@@ -176,7 +176,7 @@ pub fn compare(
         || output::default_dir(&scenario.name, "compare"),
         Path::to_path_buf,
     );
-    output::create_dir(&dir)?;
+    let _lock = output::lock_dir(&dir)?;
     let mut traces = Vec::new();
     for p in prepared.iter().flatten() {
         let (flight, kept) = fly_prepared(p, &dir.join(p.controller.name()), true)?;
@@ -399,7 +399,7 @@ pub fn campaign(
         },
         Path::to_path_buf,
     );
-    output::create_dir(&dir)?;
+    let _lock = output::lock_dir(&dir)?;
     let csv_path = dir.join("runs.csv");
     let mut csv = csv::Writer::from_writer(output::PendingFile::create(&csv_path)?);
     csv.write_record(RUNS_COLUMNS)

@@ -31,6 +31,12 @@ pub enum OutputError {
         /// The plotting library's message.
         message: String,
     },
+    /// Another aerobat run holds the output folder's lock.
+    #[error("the output folder {path} is in use by another aerobat run (choose another --out)")]
+    Busy {
+        /// The folder.
+        path: String,
+    },
 }
 
 impl OutputError {
@@ -340,6 +346,33 @@ fn poles_text(p: &serde_json::Value) -> String {
 /// Creates `dir` (and parents).
 pub fn create_dir(dir: &Path) -> Result<(), OutputError> {
     std::fs::create_dir_all(dir).map_err(|e| OutputError::io(dir, e))
+}
+
+/// An exclusive lock on an output folder, held until dropped: an advisory lock (`flock`) on
+/// `dir/.aerobat.lock`, released by the system when the process ends however it ends.
+#[derive(Debug)]
+pub struct DirLock {
+    _file: File,
+}
+
+/// Creates `dir` and locks it for this process; a folder another aerobat run is writing to is
+/// [`OutputError::Busy`].
+pub fn lock_dir(dir: &Path) -> Result<DirLock, OutputError> {
+    create_dir(dir)?;
+    let path = dir.join(".aerobat.lock");
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .map_err(|e| OutputError::io(&path, e))?;
+    match file.try_lock() {
+        Ok(()) => Ok(DirLock { _file: file }),
+        Err(std::fs::TryLockError::WouldBlock) => Err(OutputError::Busy {
+            path: dir.display().to_string(),
+        }),
+        Err(std::fs::TryLockError::Error(e)) => Err(OutputError::io(&path, e)),
+    }
 }
 
 /// Opens `dir/trace.csv` as a CSV trace writer, under its temporary name until

@@ -258,3 +258,61 @@ fn walk(dir: &std::path::Path) -> Vec<String> {
     }
     out
 }
+
+#[test]
+fn a_busy_output_folder_is_refused() {
+    let dir = common::tmp_dir("busy-out");
+    // A long flight holds the folder ...
+    let child = Command::new(BIN)
+        .args([
+            "fly",
+            "paper",
+            "--no-plots",
+            "--dt",
+            "1e-5",
+            "--duration",
+            "60",
+            "--out",
+            dir.to_str().unwrap(),
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("the aerobat binary runs");
+    let started = std::time::Instant::now();
+    while !dir.join(".trace.csv.partial").exists() {
+        assert!(
+            started.elapsed().as_secs() < 60,
+            "the first flight never started"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    // ... so a second run into it is refused, and writes nothing there.
+    let second = common::aerobat(&[
+        "fly",
+        "hover",
+        "--no-plots",
+        "--duration",
+        "0.2",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let killed = Command::new("kill")
+        .args(["-KILL", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    let _ = child.wait_with_output();
+    assert!(killed.success());
+    assert_eq!(second.status.code(), Some(1), "{}", second.stderr);
+    assert!(
+        second.stderr.contains("in use by another aerobat run"),
+        "{}",
+        second.stderr
+    );
+    assert!(!dir.join("summary.json").exists());
+    assert!(
+        !dir.join("trace.csv").exists(),
+        "a trace was completed in a busy folder"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
