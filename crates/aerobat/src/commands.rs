@@ -36,6 +36,44 @@ pub struct Flight {
     pub files: Vec<PathBuf>,
 }
 
+/// The largest trace `fly` writes without `force`: 2 GB (2.5 million rows of the paper's
+/// 37 columns, ≈ 790 bytes each as written).
+pub const MAX_TRACE_BYTES: u64 = 2_000_000_000;
+
+/// Bytes of one trace row, a round upper estimate of what `trace.csv` holds (11.85 MB for the
+/// 15 001 rows of `aerobat fly paper`).
+pub const TRACE_ROW_BYTES: u64 = 800;
+
+/// Flights shorter than this many steps (about a second of wall time) report no progress.
+pub const PROGRESS_MIN_STEPS: f64 = 1e6;
+
+/// `fly` settings beyond the scenario.
+#[derive(Default)]
+pub struct FlyOptions {
+    /// Draw the SVG plots.
+    pub plots: bool,
+    /// Write a trace larger than [`MAX_TRACE_BYTES`].
+    pub force: bool,
+    /// Called with the simulated time since the start and the duration, s, as a flight of more
+    /// than [`PROGRESS_MIN_STEPS`] steps goes (every [`output::PROGRESS_ROWS`] rows).
+    pub progress: Option<Box<dyn Fn(f64, f64) + Send>>,
+}
+
+impl core::fmt::Debug for FlyOptions {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("FlyOptions")
+            .field("plots", &self.plots)
+            .field("force", &self.force)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The predicted size of a run's trace, bytes.
+#[must_use]
+pub fn predicted_trace_bytes(p: &Prepared) -> u64 {
+    (expected_rows(p) as u64).saturating_mul(TRACE_ROW_BYTES)
+}
+
 /// The rows a run is expected to record, for thinning the in-memory copy.
 fn expected_rows(p: &Prepared) -> usize {
     let steps = (p.config.duration / p.config.dt).ceil().max(1.0) as usize;
@@ -64,10 +102,14 @@ fn fly_prepared(
     prepared: &Prepared,
     dir: &Path,
     plots: bool,
+    progress: Option<output::RowProgress>,
 ) -> Result<(Flight, Vec<aerobat_sim::TraceRow>), CommandError> {
     let _lock = output::lock_dir(dir)?;
     let csv = output::trace_writer(dir)?;
     let mut recorder = Recorder::new(Some(csv), expected_rows(prepared), output::PLOT_ROWS);
+    if let Some(progress) = progress {
+        recorder = recorder.with_progress(progress);
+    }
     let start = Instant::now();
     let report = prepared.run(&mut recorder);
     let wall = start.elapsed().as_secs_f64();
@@ -107,16 +149,17 @@ fn fly_prepared(
 }
 
 /// `aerobat fly`: runs `scenario` and writes `trace.csv`, `summary.json` and the plots to `dir`
-/// (default `out/<scenario>-<controller>`).
+/// (default `out/<scenario>-<controller>`). A predicted trace over [`MAX_TRACE_BYTES`] is refused
+/// unless `options.force`.
 ///
 /// # Example
 /// ```
-/// use aerobat::commands::fly;
+/// use aerobat::commands::{FlyOptions, fly};
 /// use aerobat::run::Overrides;
 /// use aerobat::scenario::Scenario;
 /// let dir = std::env::temp_dir().join("aerobat-doc-fly");
 /// let overrides = Overrides { duration: Some(0.5), ..Overrides::default() };
-/// let flight = fly(Scenario::resolve("hover")?, overrides, Some(&dir), false)?;
+/// let flight = fly(Scenario::resolve("hover")?, overrides, Some(&dir), FlyOptions::default())?;
 /// assert!(flight.summary.is_completed());
 /// assert!(dir.join("trace.csv").exists() && dir.join("summary.json").exists());
 /// # std::fs::remove_dir_all(&dir).ok();
@@ -126,14 +169,34 @@ pub fn fly(
     scenario: Scenario,
     overrides: Overrides,
     dir: Option<&Path>,
-    plots: bool,
+    options: FlyOptions,
 ) -> Result<Flight, CommandError> {
     let prepared = Prepared::new(scenario, overrides)?;
+    let bytes = predicted_trace_bytes(&prepared);
+    if bytes > MAX_TRACE_BYTES && !options.force {
+        return Err(ScenarioError::invalid(
+            "duration",
+            format!(
+                "the trace would be about {:.1} GB ({} rows of about {TRACE_ROW_BYTES} bytes), \
+                 more than the {} GB written without --force: raise simulation.decimation or \
+                 --dt, shorten --duration, or pass --force",
+                bytes as f64 / 1e9,
+                bytes / TRACE_ROW_BYTES,
+                MAX_TRACE_BYTES / 1_000_000_000
+            ),
+        )
+        .into());
+    }
     let dir = dir.map_or_else(
         || output::default_dir(&prepared.scenario.name, prepared.controller.name()),
         Path::to_path_buf,
     );
-    fly_prepared(&prepared, &dir, plots).map(|(flight, _)| flight)
+    let (t0, duration) = (prepared.config.t0, prepared.config.duration);
+    let progress = options
+        .progress
+        .filter(|_| duration / prepared.config.dt > PROGRESS_MIN_STEPS)
+        .map(|p| -> output::RowProgress { Box::new(move |t| p(t - t0, duration)) });
+    fly_prepared(&prepared, &dir, options.plots, progress).map(|(flight, _)| flight)
 }
 
 /// What `compare` produced.
@@ -179,7 +242,7 @@ pub fn compare(
     let _lock = output::lock_dir(&dir)?;
     let mut traces = Vec::new();
     for p in prepared.iter().flatten() {
-        let (flight, kept) = fly_prepared(p, &dir.join(p.controller.name()), true)?;
+        let (flight, kept) = fly_prepared(p, &dir.join(p.controller.name()), true, None)?;
         rows.push((p.controller, CompareRow::from_summary(&flight.summary)));
         traces.push((p.controller, kept));
     }

@@ -63,6 +63,10 @@ enum Command {
         /// Do not draw the SVG plots.
         #[arg(long)]
         no_plots: bool,
+        /// Write a trace larger than 2 GB (refused otherwise; the size is predicted from the
+        /// steps and the decimation).
+        #[arg(long)]
+        force: bool,
         #[command(flatten)]
         run: RunArgs,
     },
@@ -192,6 +196,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             scenario,
             controller,
             no_plots,
+            force,
             run,
         } => {
             let s = load(&scenario)?;
@@ -200,8 +205,27 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 dt: run.dt,
                 duration: run.duration,
             };
-            let flight = commands::fly(s, overrides, run.out.as_deref(), !no_plots)
-                .map_err(|e| anyhow::anyhow!("{scenario}: {e}"))?;
+            // A bar on a terminal (indicatif draws nothing otherwise); `fly` reports progress
+            // only for long flights.
+            let bar = indicatif::ProgressBar::new(1000);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{bar:40} {msg} · {elapsed_precise} (eta {eta})",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            let ticker = bar.clone();
+            let options = commands::FlyOptions {
+                plots: !no_plots,
+                force,
+                progress: Some(Box::new(move |t: f64, duration: f64| {
+                    ticker.set_position((1000.0 * t / duration).clamp(0.0, 1000.0) as u64);
+                    ticker.set_message(format!("t = {t:.1} of {duration} s"));
+                })),
+            };
+            let result = commands::fly(s, overrides, run.out.as_deref(), options);
+            bar.finish_and_clear();
+            let flight = result.map_err(|e| anyhow::anyhow!("{scenario}: {e}"))?;
             let names: Vec<String> = flight
                 .files
                 .iter()

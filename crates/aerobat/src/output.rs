@@ -52,9 +52,14 @@ impl OutputError {
 /// Most rows kept in memory for the plots (the CSV keeps every row).
 pub const PLOT_ROWS: usize = 4000;
 
+/// Called with the simulated time of the latest row, every [`PROGRESS_ROWS`] rows.
+pub type RowProgress = Box<dyn Fn(f64) + Send>;
+
+/// Rows between two calls of a [`Recorder`]'s progress callback.
+pub const PROGRESS_ROWS: usize = 1024;
+
 /// A sink that writes every row to a CSV trace (if any) and keeps every `stride`-th row, and
 /// the last one, in memory.
-#[derive(Debug)]
 pub struct Recorder<W: Write> {
     csv: Option<CsvTraceWriter<W>>,
     /// The rows kept (time order).
@@ -62,6 +67,17 @@ pub struct Recorder<W: Write> {
     stride: usize,
     seen: usize,
     pending: Option<TraceRow>,
+    progress: Option<RowProgress>,
+}
+
+impl<W: Write> core::fmt::Debug for Recorder<W> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Recorder")
+            .field("rows", &self.rows.len())
+            .field("stride", &self.stride)
+            .field("seen", &self.seen)
+            .finish_non_exhaustive()
+    }
 }
 
 impl<W: Write> Recorder<W> {
@@ -81,7 +97,15 @@ impl<W: Write> Recorder<W> {
             stride: expected_rows.div_ceil(keep.max(1)).max(1),
             seen: 0,
             pending: None,
+            progress: None,
         }
+    }
+
+    /// The same recorder, calling `progress(t)` every [`PROGRESS_ROWS`] rows.
+    #[must_use]
+    pub fn with_progress(mut self, progress: RowProgress) -> Self {
+        self.progress = Some(progress);
+        self
     }
 
     /// The CSV writer back (flushed by [`TraceSink::finish`]).
@@ -102,6 +126,11 @@ impl<W: Write> TraceSink for Recorder<W> {
             self.pending = Some(*row);
         }
         self.seen += 1;
+        if let Some(progress) = &self.progress
+            && self.seen.is_multiple_of(PROGRESS_ROWS)
+        {
+            progress(row.t);
+        }
         Ok(())
     }
 

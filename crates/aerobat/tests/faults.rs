@@ -271,7 +271,7 @@ fn a_busy_output_folder_is_refused() {
             "--dt",
             "1e-5",
             "--duration",
-            "60",
+            "15",
             "--out",
             dir.to_str().unwrap(),
         ])
@@ -315,4 +315,24 @@ fn a_busy_output_folder_is_refused() {
         "a trace was completed in a busy folder"
     );
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_trace_beyond_the_documented_size_needs_force() {
+    let dir = common::tmp_dir("huge-trace");
+    // 7.5e7 steps: a trace of about 60 GB.
+    let out = common::aerobat(&[
+        "fly",
+        "paper",
+        "--dt",
+        "2e-7",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{}", out.stderr);
+    assert!(out.stderr.contains("--force"), "{}", out.stderr);
+    assert!(out.stderr.contains("GB"), "{}", out.stderr);
+    assert!(!dir.exists(), "output written for a refused flight");
+    let help = common::aerobat(&["fly", "--help"]).stdout;
+    assert!(help.contains("--force"), "{help}");
 }
