@@ -9,10 +9,10 @@
 //! ([`InertialQuasiStatic`]) and a ZYX Euler-angle cascade ([`EulerCascade`]), each reporting its
 //! own singular configurations as typed errors.
 //!
-//! The moving-frame laws follow the derivation of the project's paper NOTES (authoritative over
-//! the printed paper: errata 4–10). Every law implements [`Controller`], takes the
-//! controller's own model (m, Θ) as an [`RigidBodyParams`] value, never allocates
-//! or panics in `evaluate`, and returns a typed [`ControlError`] (never NaN) on
+//! The moving-frame laws follow the derivation of docs/derivation.md (which corrects the printed
+//! paper: errata 4–10). Every law implements [`Controller`], takes the controller's own model
+//! (m, Θ) as an [`RigidBodyParams`] value, never allocates or panics in `evaluate`, and returns
+//! a typed [`ControlError`] (never NaN) on
 //! singular configurations ([`Thresholds`], [`BaselineThresholds`]) or non-finite input.
 //! Gravity is the reference sample's `gravity_world`.
 //!

@@ -10,7 +10,7 @@
 //! mixer, body drag), [`Quadrotor`] (the [`Plant`] with state
 //! [`RigidBodyState`]; gravity, [`Wind`], external wrench) and
 //! [`LaggedQuadrotor`] (the same vehicle with rotor forces as extra states). Rotor numbering:
-//! see `ROTORS.md` of this crate and docs/conventions.md.
+//! see docs/conventions.md ("Rotor numbering and allocation").
 
 /// The core types this crate's API takes and returns (the [`Plant`] seam, the rigid-body state
 /// and parameters, the wrench), re-exported so a plant-only user needs no `aerobat-core`
