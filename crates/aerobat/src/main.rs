@@ -2,7 +2,7 @@
 //! summary and plots; list and show the built-in scenarios; compare controllers; run Monte
 //! Carlo campaigns. Argument parsing and printing only — the work is in `aerobat::commands`.
 //!
-//! Exit status ([`EXIT_CODES`], shown by `--help`): 0 on success, 1 when the scenario, an option
+//! Exit status (`EXIT_CODES`, shown by `--help`): 0 on success, 1 when the scenario, an option
 //! or an output is invalid (nothing half-done is written), 2 for a command-line usage error
 //! (clap), 3 when `fly` ran but the flight failed (its trace up to the failure and its summary
 //! are written), 130/143 when SIGINT/SIGTERM stopped a campaign (the finished runs are written).
