@@ -6,6 +6,11 @@
 //! Conventions (docs/conventions.md): SI units, world z up, `world_from_body` = R with the body
 //! axes as columns, `omega_body` = ω with Ṙ = R·hat(ω).
 
+/// nalgebra, re-exported: the vector and matrix types of this crate's API are this version's
+/// (write `aerobat_core::nalgebra::Vector3` and no version of your own can mismatch).
+#[doc(no_inline)]
+pub use nalgebra;
+
 mod controller;
 mod finite;
 mod plant;
@@ -17,7 +22,7 @@ pub use controller::{
     ControlError, ControlOutput, Controller, Diagnostics, IntegralReport, Singularity,
 };
 pub use finite::FiniteCheck;
-pub use plant::{Actuation, Plant};
+pub use plant::{Actuation, Plant, PlantOutput};
 pub use reference::{Reference, ReferenceError, ReferenceOrder, ReferenceSample};
 pub use rigid_body::{ParamError, RigidBodyParams, RigidBodyState, RigidBodyTangent, Wrench};
 pub use state::{State, Tangent};
