@@ -13,6 +13,8 @@ use crate::output::{self, CompareRow, OutputError, Recorder, Summary};
 use crate::plot::{self, CompareSeries, PlotInfo};
 use crate::run::{Overrides, Perturbation, Prepared};
 use crate::scenario::{BUILTIN, ControllerKind, Scenario, ScenarioError};
+use crate::view::{Scene, Track};
+use crate::{pose, replay};
 
 /// Why a command could not do its job (a failed flight is not an error: see the summaries).
 #[derive(Debug, thiserror::Error)]
@@ -58,12 +60,23 @@ fn plot_info(p: &Prepared, summary: &Summary) -> PlotInfo {
     }
 }
 
+/// The 3-D scene of `tracks` flown by `p`'s vehicle.
+fn scene<'a>(p: &'a Prepared, tracks: Vec<Track<'a>>) -> Scene<'a> {
+    Scene::new(
+        &p.scenario.name,
+        &p.scenario.vehicle,
+        p.scenario.output,
+        tracks,
+    )
+}
+
 /// Runs `prepared` into `dir`: `trace.csv` streamed during the run, then `summary.json` and the
 /// plots. Returns the summary and the rows kept for plotting.
 fn fly_prepared(
     prepared: &Prepared,
     dir: &Path,
     plots: bool,
+    replay: bool,
 ) -> Result<(Flight, Vec<aerobat_sim::TraceRow>), CommandError> {
     output::create_dir(dir)?;
     let csv = output::trace_writer(dir)?;
@@ -83,12 +96,14 @@ fn fly_prepared(
     drop(recorder.into_csv());
     let mut files = vec![dir.join("trace.csv"), dir.join("summary.json")];
     output::write_json(&dir.join("summary.json"), &summary)?;
+    let info = plot_info(prepared, &summary);
+    let scene = || scene(prepared, vec![Track::from_plot_info(&info, &rows)]);
     if plots {
-        files.extend(plot::write_run_plots(
-            dir,
-            &rows,
-            &plot_info(prepared, &summary),
-        )?);
+        files.extend(plot::write_run_plots(dir, &rows, &info)?);
+        files.push(pose::write(dir, &scene())?);
+    }
+    if replay {
+        files.push(replay::write(dir, &scene())?);
     }
     Ok((
         Flight {
@@ -100,8 +115,9 @@ fn fly_prepared(
     ))
 }
 
-/// `aerobat fly`: runs `scenario` and writes `trace.csv`, `summary.json` and the plots to `dir`
-/// (default `out/<scenario>-<controller>`).
+/// `aerobat fly`: runs `scenario` and writes `trace.csv`, `summary.json`, the plots (with
+/// `pose.svg`) when `plots` and `replay.html` when `replay` to `dir` (default
+/// `out/<scenario>-<controller>`).
 ///
 /// # Example
 /// ```
@@ -110,7 +126,7 @@ fn fly_prepared(
 /// use aerobat::scenario::Scenario;
 /// let dir = std::env::temp_dir().join("aerobat-doc-fly");
 /// let overrides = Overrides { duration: Some(0.5), ..Overrides::default() };
-/// let flight = fly(Scenario::resolve("hover")?, overrides, Some(&dir), false)?;
+/// let flight = fly(Scenario::resolve("hover")?, overrides, Some(&dir), false, false)?;
 /// assert!(flight.summary.is_completed());
 /// assert!(dir.join("trace.csv").exists() && dir.join("summary.json").exists());
 /// # std::fs::remove_dir_all(&dir).ok();
@@ -121,13 +137,14 @@ pub fn fly(
     overrides: Overrides,
     dir: Option<&Path>,
     plots: bool,
+    replay: bool,
 ) -> Result<Flight, CommandError> {
     let prepared = Prepared::new(scenario, overrides)?;
     let dir = dir.map_or_else(
         || output::default_dir(&prepared.scenario.name, prepared.controller.name()),
         Path::to_path_buf,
     );
-    fly_prepared(&prepared, &dir, plots).map(|(flight, _)| flight)
+    fly_prepared(&prepared, &dir, plots, replay).map(|(flight, _)| flight)
 }
 
 /// What `compare` produced.
@@ -142,13 +159,15 @@ pub struct Comparison {
 }
 
 /// `aerobat compare`: runs every controller in `kinds` on `scenario` (each into
-/// `dir/<controller>/` like `fly`) and writes `compare.csv`, `compare.md` and `compare.svg`.
+/// `dir/<controller>/` like `fly`) and writes `compare.csv`, `compare.md` and `compare.svg`, and
+/// with `replay` a `replay.html` showing one vehicle per controller.
 /// Kinds that are not available yet get a row saying so.
 pub fn compare(
     scenario: Scenario,
     kinds: &[ControllerKind],
     overrides: Overrides,
     dir: Option<&Path>,
+    replay: bool,
 ) -> Result<Comparison, CommandError> {
     let mut prepared = Vec::new();
     let mut rows = Vec::new();
@@ -173,9 +192,9 @@ pub fn compare(
     output::create_dir(&dir)?;
     let mut traces = Vec::new();
     for p in prepared.iter().flatten() {
-        let (flight, kept) = fly_prepared(p, &dir.join(p.controller.name()), true)?;
+        let (flight, kept) = fly_prepared(p, &dir.join(p.controller.name()), true, false)?;
         rows.push((p.controller, CompareRow::from_summary(&flight.summary)));
-        traces.push((p.controller, kept));
+        traces.push((p.controller, kept, plot_info(p, &flight.summary)));
     }
     rows.sort_by_key(|(k, _)| kinds.iter().position(|x| x == k));
     let rows: Vec<CompareRow> = rows.into_iter().map(|(_, r)| r).collect();
@@ -190,12 +209,20 @@ pub fn compare(
         .map_err(|e| OutputError::io(&files[1], e))?;
     let series: Vec<CompareSeries<'_>> = traces
         .iter()
-        .map(|(k, r)| CompareSeries {
+        .map(|(k, r, _)| CompareSeries {
             controller: k.name(),
             rows: r,
         })
         .collect();
     plot::write_compare_plot(&files[2], &scenario.name, &series)?;
+    let mut files = files;
+    if let (true, Some(first)) = (replay, prepared.iter().flatten().next()) {
+        let tracks = traces
+            .iter()
+            .map(|(_, r, info)| Track::from_plot_info(info, r))
+            .collect();
+        files.push(replay::write(&dir, &scene(first, tracks))?);
+    }
     Ok(Comparison { rows, dir, files })
 }
 

@@ -8,7 +8,9 @@
 //! [`RigidBodyState`], [`ReferenceSample`], [`Wrench`], the [`Plant`] and [`Controller`] traits)
 //! at the top level. The CLI's own layers are public too: [`scenario`] (TOML scenario files and
 //! the built-in scenarios), [`run`] (building and running a scenario), [`output`] (trace CSV,
-//! summary JSON, tables) and [`plot`] (SVG figures).
+//! summary JSON, tables), [`plot`] (SVG figures), and the 3-D pictures: [`view`] (the
+//! `[output]` table, the scene and its camera), [`pose`] (`pose.svg`, the paper's Fig. 4) and
+//! [`replay`] (`replay.html`, the animated page).
 //!
 //! # Example
 //! ```
@@ -28,5 +30,8 @@ pub use aerobat_so3 as so3;
 pub mod commands;
 pub mod output;
 pub mod plot;
+pub mod pose;
+pub mod replay;
 pub mod run;
 pub mod scenario;
+pub mod view;

@@ -46,9 +46,12 @@ enum Command {
         /// Controller: dynamic, quasi-static, or a baseline: lee, inertial, euler.
         #[arg(long, short, value_name = "KIND", value_parser = parse_kind)]
         controller: Option<ControllerKind>,
-        /// Do not draw the SVG plots.
+        /// Do not draw the SVG plots (pose.svg included).
         #[arg(long)]
         no_plots: bool,
+        /// Also write replay.html, the flight animated in 3-D (one self-contained page).
+        #[arg(long)]
+        replay: bool,
         #[command(flatten)]
         run: RunArgs,
     },
@@ -67,6 +70,9 @@ enum Command {
         #[arg(long, value_name = "A,B,...", value_delimiter = ',', value_parser = parse_kind,
               default_value = "dynamic,quasi-static,lee,inertial,euler")]
         controllers: Vec<ControllerKind>,
+        /// Also write replay.html, one vehicle per controller animated in 3-D.
+        #[arg(long)]
+        replay: bool,
         #[command(flatten)]
         run: RunArgs,
     },
@@ -116,6 +122,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             scenario,
             controller,
             no_plots,
+            replay,
             run,
         } => {
             let s = load(&scenario)?;
@@ -124,7 +131,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 dt: run.dt,
                 duration: run.duration,
             };
-            let flight = commands::fly(s, overrides, run.out.as_deref(), !no_plots)
+            let flight = commands::fly(s, overrides, run.out.as_deref(), !no_plots, replay)
                 .map_err(|e| anyhow::anyhow!("{scenario}: {e}"))?;
             print!("{}", flight.summary.human());
             let names: Vec<String> = flight
@@ -166,6 +173,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Compare {
             scenario,
             controllers,
+            replay,
             run,
         } => {
             let s = load(&scenario)?;
@@ -174,12 +182,13 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 dt: run.dt,
                 duration: run.duration,
             };
-            let c = commands::compare(s, &controllers, overrides, run.out.as_deref())
+            let c = commands::compare(s, &controllers, overrides, run.out.as_deref(), replay)
                 .map_err(|e| anyhow::anyhow!("{scenario}: {e}"))?;
             print!("{}", aerobat::output::compare_text(&c.rows));
             println!(
-                "wrote {}/{{compare.csv, compare.md, compare.svg, <controller>/…}}",
-                c.dir.display()
+                "wrote {}/{{compare.csv, compare.md, compare.svg,{} <controller>/…}}",
+                c.dir.display(),
+                if replay { " replay.html," } else { "" }
             );
             Ok(ExitCode::SUCCESS)
         }

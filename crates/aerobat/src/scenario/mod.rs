@@ -471,6 +471,8 @@ pub struct Scenario {
     pub simulation: SimulationSpec,
     /// Campaign perturbations.
     pub campaign: CampaignSpec,
+    /// How the flight is pictured (`[output]`).
+    pub output: crate::view::OutputSpec,
 }
 
 impl Scenario {

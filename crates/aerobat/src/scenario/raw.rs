@@ -36,6 +36,8 @@ pub struct ScenarioFile {
     pub simulation: Option<SimulationFile>,
     /// `[campaign]`.
     pub campaign: Option<CampaignFile>,
+    /// `[output]`.
+    pub output: Option<crate::view::OutputSpec>,
 }
 
 /// `[vehicle]`.

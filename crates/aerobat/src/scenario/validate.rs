@@ -154,6 +154,7 @@ pub(crate) fn scenario(file: raw::ScenarioFile) -> Result<Scenario> {
         model,
         simulation,
         campaign,
+        output: file.output.unwrap_or_default().validated()?,
     })
 }
 
