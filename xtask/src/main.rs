@@ -3,9 +3,11 @@
 //! first failure with a hint on how to fix it; `cargo xtask layers` runs only the mechanical
 //! check of the crate layering of DESIGN.md §2 / ARCHITECTURE.md; `cargo xtask bench` runs the
 //! criterion benchmarks and writes `target/bench-summary.json` and the tables of
-//! `docs/performance.md` (see `bench.rs`).
+//! `docs/performance.md` (see `bench.rs`); `cargo xtask browser` runs the headless-Chromium test
+//! of the replay pages (see `browser.rs`).
 
 mod bench;
+mod browser;
 mod layers;
 
 use std::path::{Path, PathBuf};
@@ -143,8 +145,7 @@ fn verify(root: &Path, quick: bool) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-const USAGE: &str =
-    "usage: cargo xtask <verify [--quick] | layers | bench [--peer] [--collect] [-- <filter>]>";
+const USAGE: &str = "usage: cargo xtask <verify [--quick] | layers | browser | bench [--peer] [--collect] [-- <filter>]>";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -161,6 +162,13 @@ fn main() -> ExitCode {
             &root,
             &rest.iter().map(|s| (*s).to_owned()).collect::<Vec<_>>(),
         ),
+        ["browser"] => match browser::test(&root) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("xtask browser: {e}");
+                ExitCode::FAILURE
+            }
+        },
         ["layers"] => match layers::check(&root) {
             Ok(v) if v.is_empty() => {
                 println!("layers ok");

@@ -154,8 +154,17 @@ pub fn svg(scene: &Scene<'_>) -> String {
     let arm = scene.drawn_arm_length();
     // Room for the frames drawn at the box's edge.
     let (lo, hi) = (lo - Vector3::repeat(arm), hi + Vector3::repeat(arm));
-    let step = nice_step((hi - lo).max(), 8.0);
-    let snap = |v: Vector3<f64>, f: fn(f64) -> f64| v.map(|c| f(c / step) * step);
+    // One grid step on the floor (x and y), a finer one on the vertical axis when the flight is
+    // flat, so a 1 m climb is not drawn in a 4 m box.
+    let step = nice_step((hi.x - lo.x).max(hi.y - lo.y), 8.0);
+    let z_step = nice_step(hi.z - lo.z, 4.0).min(step);
+    let snap = |v: Vector3<f64>, f: fn(f64) -> f64| {
+        Vector3::new(
+            f(v.x / step) * step,
+            f(v.y / step) * step,
+            f(v.z / z_step) * z_step,
+        )
+    };
     let (lo, hi) = (snap(lo, f64::floor), snap(hi, f64::ceil));
     let centre = 0.5 * (lo + hi);
     let camera = Camera::new(
@@ -163,20 +172,31 @@ pub fn svg(scene: &Scene<'_>) -> String {
         scene.output.view_direction_world(),
         2.5 * (hi - lo).norm(),
     );
-    let corners: Vec<Vector3<f64>> = (0..8)
-        .map(|i| {
-            Vector3::new(
-                if i & 1 == 0 { lo.x } else { hi.x },
-                if i & 2 == 0 { lo.y } else { hi.y },
-                if i & 4 == 0 { lo.z } else { hi.z },
-            )
-        })
-        .collect();
-    let screen = Screen::fit(camera, &corners);
+    let box_corners = |lo: Vector3<f64>, hi: Vector3<f64>| -> Vec<Vector3<f64>> {
+        (0..8)
+            .map(|i| {
+                Vector3::new(
+                    if i & 1 == 0 { lo.x } else { hi.x },
+                    if i & 2 == 0 { lo.y } else { hi.y },
+                    if i & 4 == 0 { lo.z } else { hi.z },
+                )
+            })
+            .collect()
+    };
+    let corners = box_corners(lo, hi);
+    // The box with room for the axis labels fits the canvas.
+    let label_room = Vector3::new(1.3 * step, 1.3 * step, 0.0);
+    let screen = Screen::fit(
+        camera,
+        &box_corners(lo - label_room, hi + label_room + Vector3::z() * z_step),
+    );
 
     // Floor grid at z = lo.z with metre labels along two edges, and a vertical axis.
     out.push_str("<g class=\"axes\">\n");
     let count = |a: f64, b: f64| ((b - a) / step).round() as i64;
+    // Tick labels with the step's decimals (0.15, not 0.15000000000000002).
+    let decimals = (-z_step.log10().floor()).max(0.0) as usize;
+    let tick = |v: f64| format!("{:.*}", decimals, v + 0.0);
     for i in 0..=count(lo.x, hi.x) {
         let x = lo.x + i as f64 * step;
         line(
@@ -188,7 +208,7 @@ pub fn svg(scene: &Scene<'_>) -> String {
             1.0,
         );
         let p = screen.px(Vector3::new(x, lo.y - 0.4 * step, lo.z));
-        text(&mut out, p, 12.0, "middle", &format!("{x}"));
+        text(&mut out, p, 12.0, "middle", &tick(x));
     }
     for j in 0..=count(lo.y, hi.y) {
         let y = lo.y + j as f64 * step;
@@ -201,7 +221,7 @@ pub fn svg(scene: &Scene<'_>) -> String {
             1.0,
         );
         let p = screen.px(Vector3::new(hi.x + 0.4 * step, y, lo.z));
-        text(&mut out, p, 12.0, "middle", &format!("{y}"));
+        text(&mut out, p, 12.0, "middle", &tick(y));
     }
     let p = screen.px(Vector3::new(centre.x, lo.y - 1.2 * step, lo.z));
     text(&mut out, p, 14.0, "middle", "x (m)");
@@ -215,8 +235,8 @@ pub fn svg(scene: &Scene<'_>) -> String {
         .unwrap_or(lo);
     let top = Vector3::new(corner.x, corner.y, hi.z);
     line(&mut out, &screen, corner, top, "#606060", 1.0);
-    for k in 0..=count(lo.z, hi.z) {
-        let z = lo.z + k as f64 * step;
+    for k in 0..=((hi.z - lo.z) / z_step).round() as i64 {
+        let z = lo.z + k as f64 * z_step;
         let p = screen.px(Vector3::new(corner.x, corner.y, z));
         let _ = writeln!(
             out,
@@ -226,13 +246,7 @@ pub fn svg(scene: &Scene<'_>) -> String {
             p.0,
             p.1
         );
-        text(
-            &mut out,
-            (p.0 - 8.0, p.1 + 4.0),
-            12.0,
-            "end",
-            &format!("{z}"),
-        );
+        text(&mut out, (p.0 - 8.0, p.1 + 4.0), 12.0, "end", &tick(z));
     }
     let p = screen.px(top);
     text(&mut out, (p.0, p.1 - 10.0), 14.0, "middle", "z (m)");
@@ -342,7 +356,7 @@ pub fn svg(scene: &Scene<'_>) -> String {
         12.0,
         "start",
         &format!(
-            "view: azimuth {}°, elevation {}°; grid {step} m",
+            "view: azimuth {}°, elevation {}°; grid {step} m, vertical ticks {z_step} m",
             scene.output.view_azimuth_deg, scene.output.view_elevation_deg
         ),
     );
