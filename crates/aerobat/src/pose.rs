@@ -19,8 +19,11 @@ use nalgebra::{Rotation3, Vector3};
 use crate::output::OutputError;
 use crate::view::{Camera, Scene, instants};
 
-/// Canvas size, px.
+/// Canvas size, px: the height is what the scene needs, at most `SIZE.1`, at least `MIN_HEIGHT`.
 const SIZE: (f64, f64) = (1100.0, 760.0);
+const MIN_HEIGHT: f64 = 420.0;
+/// Width kept free for the legend on the left, px.
+const LEGEND: f64 = 250.0;
 /// Room for the title (top) and the legend (left), px.
 const MARGIN: f64 = 40.0;
 /// Colours of Fig. 4.
@@ -70,6 +73,7 @@ struct Screen {
     camera: Camera,
     scale: f64,
     offset: (f64, f64),
+    height: f64,
 }
 
 impl Screen {
@@ -82,14 +86,17 @@ impl Screen {
             y0 = y0.min(y);
             y1 = y1.max(y);
         }
-        let (w, h) = (SIZE.0 - 2.0 * MARGIN - 180.0, SIZE.1 - 3.0 * MARGIN);
+        let (w, h) = (SIZE.0 - 2.0 * MARGIN - LEGEND, SIZE.1 - 3.0 * MARGIN);
         let scale = (w / (x1 - x0).max(1e-9)).min(h / (y1 - y0).max(1e-9));
-        let cx = 180.0 + MARGIN + 0.5 * w - scale * 0.5 * (x0 + x1);
-        let cy = 2.0 * MARGIN + 0.5 * h + scale * 0.5 * (y0 + y1);
+        // A wide scene gets a lower canvas instead of empty space.
+        let height = (3.0 * MARGIN + scale * (y1 - y0)).clamp(MIN_HEIGHT, SIZE.1);
+        let cx = LEGEND + MARGIN + 0.5 * w - scale * 0.5 * (x0 + x1);
+        let cy = 2.0 * MARGIN + 0.5 * (height - 3.0 * MARGIN) + scale * 0.5 * (y0 + y1);
         Self {
             camera,
             scale,
             offset: (cx, cy),
+            height,
         }
     }
 
@@ -131,14 +138,15 @@ fn text(out: &mut String, (x, y): (f64, f64), size: f64, anchor: &str, body: &st
 /// The SVG text of `pose.svg`.
 #[must_use]
 pub fn svg(scene: &Scene<'_>) -> String {
+    let header = |height: f64| {
+        format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{height}\" viewBox=\"0 0 {w} {height}\">\n<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n",
+            w = SIZE.0
+        )
+    };
     let mut out = String::with_capacity(64 * 1024);
-    let _ = writeln!(
-        out,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{}" height="{}" viewBox="0 0 {} {}">"#,
-        SIZE.0, SIZE.1, SIZE.0, SIZE.1
-    );
-    out.push_str("<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n");
     let Some(track) = scene.tracks.first() else {
+        out.push_str(&header(SIZE.1));
         text(
             &mut out,
             (SIZE.0 / 2.0, SIZE.1 / 2.0),
@@ -190,6 +198,7 @@ pub fn svg(scene: &Scene<'_>) -> String {
         camera,
         &box_corners(lo - label_room, hi + label_room + Vector3::z() * z_step),
     );
+    out.push_str(&header(screen.height.round()));
 
     // Floor grid at z = lo.z with metre labels along two edges, and a vertical axis.
     out.push_str("<g class=\"axes\">\n");

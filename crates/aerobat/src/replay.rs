@@ -36,8 +36,9 @@ pub const FILE: &str = "replay.html";
 
 /// Colours of the vehicles: Fig. 4's blue body and green path when there is one vehicle,
 /// one colour per controller in a comparison.
+/// (No pure red: that is the thrust lines' colour.)
 const PALETTE: [&str; 6] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
+    "#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2",
 ];
 
 /// Writes `replay.html` of `scene` into `dir`; returns its path.

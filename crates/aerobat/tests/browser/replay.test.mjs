@@ -118,7 +118,7 @@ async function screenshot(page, name, rgb) {
 }
 
 const GREEN = [0x1a, 0x9c, 0x2a]; // the vehicle path of a single flight
-const PALETTE_RED = [0xd6, 0x27, 0x28]; // the second controller's colour in a comparison
+const ORANGE = [0xff, 0x7f, 0x0e]; // the second controller's colour in a comparison
 
 await check("paper: loads without errors, readout at t = 0, converges", async () => {
   const { page, problems } = await open(join(dir, "paper", "replay.html"));
@@ -209,8 +209,8 @@ await check("compare: one vehicle per controller, the failed flight marked", asy
   assert.deepEqual(last.map((r) => r.failed), [false, false, true]);
   assert.ok(await page.$eval("#readout tr.vehicle.failed", (r) => r.title.startsWith("failed at t = ")));
   await slide(page, 1.0);
-  const shot = await screenshot(page, "compare-loop-replay", PALETTE_RED);
-  console.log(`      ${shot.path}: ${shot.width}×${shot.height}, ${shot.nonWhite} non-white, ${shot.colored} quasi-static-red px`);
+  const shot = await screenshot(page, "compare-loop-replay", ORANGE);
+  console.log(`      ${shot.path}: ${shot.width}×${shot.height}, ${shot.nonWhite} non-white, ${shot.colored} quasi-static-orange px`);
   assert.ok(shot.colored > 500, "the second controller's path is drawn");
   assert.deepEqual(problems, []);
   await page.close();
