@@ -38,7 +38,7 @@ struct RunArgs {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Fly a scenario and write trace.csv, summary.json and plots (path, error, attitude, rotors, margins).
+    /// Fly a scenario and write trace.csv, summary.json and plots (path, error, attitude, rotors, margins, pose).
     Fly {
         /// A built-in scenario name (see `aerobat list`) or a path to a .toml file.
         #[arg(default_value = "paper")]
