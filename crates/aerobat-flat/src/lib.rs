@@ -1,5 +1,5 @@
 //! Flat trajectory planning for aerobat: what a user wants to fly, turned into the
-//! [`ReferenceSample`](aerobat_core::ReferenceSample) stream the moving-frame controllers consume.
+//! [`ReferenceSample`] stream the moving-frame controllers consume.
 //!
 //! # Pipeline
 //! 1. A [`PositionTrajectory`] gives r_R, ṙ_R, …, r_R⁽⁶⁾ exactly (closed forms, no numerical
@@ -12,11 +12,20 @@
 //!    [`Heading::MinimalRotation`] (parallel transport of the heading along ē_z, defined along any
 //!    maneuver that never reaches free fall).
 //! 3. [`FlatReference`] applies the flatness map exactly (jet arithmetic, see below) and
-//!    implements [`Reference`](aerobat_core::Reference); sampling allocates nothing. Where a
+//!    implements [`Reference`]; sampling allocates nothing. Where a
 //!    parameterization breaks it returns `ReferenceError::FreeFall` or
 //!    `ReferenceError::HeadingUndefined` with the instant and the margin, never NaN.
+//!
+//!    Without a trajectory, [`FlatOutputs`] / [`sample_from_flat_outputs`] apply the same map to
+//!    one instant's flat outputs (position derivatives and yaw with its derivatives), for a
+//!    controller fed by a trajectory generator of the user's own.
 //! 4. [`scan`] checks a planned reference over an interval: minimum thrust, body rates, angular
 //!    accelerations, rotor forces, heading margin, and the first failure.
+//!
+//! # Features
+//! `min-snap` (default) provides [`MinSnap`], whose banded solver uses faer. Without it
+//! (`default-features = false`) the crate builds on nalgebra alone: every primitive, the
+//! heading strategies, the flatness map and [`FlatOutputs`].
 //!
 //! # Exactness
 //! With a = r̈_R − g the jets a..a⁽⁴⁾ are normalized by the Leibniz recurrences for n = ‖a‖ and
@@ -59,11 +68,24 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+/// The core types this crate's API takes and returns, re-exported so a planner-only user needs no
+/// `aerobat-core` dependency of their own.
+pub use aerobat_core::{
+    Reference, ReferenceError, ReferenceOrder, ReferenceSample, RigidBodyParams, STANDARD_GRAVITY,
+    standard_gravity,
+};
+/// nalgebra, re-exported: the vector and matrix types of this crate's API are this version's
+/// (write `aerobat_flat::nalgebra::Vector3` and no version of your own can mismatch).
+#[doc(no_inline)]
+pub use nalgebra;
+
 mod bernstein;
 mod feasibility;
 mod flat;
+mod flat_outputs;
 mod heading;
 mod jet;
+#[cfg(feature = "min-snap")]
 mod min_snap;
 mod piecewise;
 mod primitives;
@@ -74,14 +96,14 @@ pub use feasibility::{Extremum, FeasibilityReport, RotorExtremum, RotorLimits, R
 pub use flat::{
     DEFAULT_FREE_FALL_MARGIN, DEFAULT_HEADING_MARGIN, FlatReference, FlatSample, Thresholds,
 };
+pub use flat_outputs::{FlatOutputs, sample_from_flat_outputs};
 pub use heading::Heading;
+#[cfg(feature = "min-snap")]
 pub use min_snap::{MinSnap, SolveDiagnostics, TimeAllocation, Waypoint};
 pub use piecewise::{Extrapolation, PiecewisePolynomial};
 pub use primitives::{BarrelRoll, Circle, FigureEight, Line, PaperCycloid};
 pub use time_scaling::{TimeMap, TimeScaled};
 pub use trajectory::{DynTrajectory, Hover, PositionJet, PositionTrajectory};
-
-use aerobat_core::ReferenceError;
 
 /// Why a trajectory, a heading strategy or a scan could not be planned.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -207,4 +229,5 @@ pub(crate) fn check_finite(value: f64, what: &'static str) -> Result<(), PlanErr
 }
 
 #[cfg(test)]
+#[cfg(feature = "min-snap")]
 mod tests;

@@ -31,6 +31,12 @@ pub enum OutputError {
         /// The plotting library's message.
         message: String,
     },
+    /// Another aerobat run holds the output folder's lock.
+    #[error("the output folder {path} is in use by another aerobat run (choose another --out)")]
+    Busy {
+        /// The folder.
+        path: String,
+    },
 }
 
 impl OutputError {
@@ -46,9 +52,14 @@ impl OutputError {
 /// Most rows kept in memory for the plots (the CSV keeps every row).
 pub const PLOT_ROWS: usize = 4000;
 
+/// Called with the simulated time of the latest row, every [`PROGRESS_ROWS`] rows.
+pub type RowProgress = Box<dyn Fn(f64) + Send>;
+
+/// Rows between two calls of a [`Recorder`]'s progress callback.
+pub const PROGRESS_ROWS: usize = 1024;
+
 /// A sink that writes every row to a CSV trace (if any) and keeps every `stride`-th row, and
 /// the last one, in memory.
-#[derive(Debug)]
 pub struct Recorder<W: Write> {
     csv: Option<CsvTraceWriter<W>>,
     /// The rows kept (time order).
@@ -56,6 +67,17 @@ pub struct Recorder<W: Write> {
     stride: usize,
     seen: usize,
     pending: Option<TraceRow>,
+    progress: Option<RowProgress>,
+}
+
+impl<W: Write> core::fmt::Debug for Recorder<W> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Recorder")
+            .field("rows", &self.rows.len())
+            .field("stride", &self.stride)
+            .field("seen", &self.seen)
+            .finish_non_exhaustive()
+    }
 }
 
 impl<W: Write> Recorder<W> {
@@ -75,7 +97,15 @@ impl<W: Write> Recorder<W> {
             stride: expected_rows.div_ceil(keep.max(1)).max(1),
             seen: 0,
             pending: None,
+            progress: None,
         }
+    }
+
+    /// The same recorder, calling `progress(t)` every [`PROGRESS_ROWS`] rows.
+    #[must_use]
+    pub fn with_progress(mut self, progress: RowProgress) -> Self {
+        self.progress = Some(progress);
+        self
     }
 
     /// The CSV writer back (flushed by [`TraceSink::finish`]).
@@ -96,6 +126,11 @@ impl<W: Write> TraceSink for Recorder<W> {
             self.pending = Some(*row);
         }
         self.seen += 1;
+        if let Some(progress) = &self.progress
+            && self.seen.is_multiple_of(PROGRESS_ROWS)
+        {
+            progress(row.t);
+        }
         Ok(())
     }
 
@@ -342,17 +377,122 @@ pub fn create_dir(dir: &Path) -> Result<(), OutputError> {
     std::fs::create_dir_all(dir).map_err(|e| OutputError::io(dir, e))
 }
 
-/// Opens `dir/trace.csv` as a CSV trace writer.
-pub fn trace_writer(dir: &Path) -> Result<CsvTraceWriter<BufWriter<File>>, OutputError> {
-    let path = dir.join("trace.csv");
-    let file = File::create(&path).map_err(|e| OutputError::io(&path, e))?;
-    CsvTraceWriter::new(BufWriter::new(file)).map_err(|e| OutputError::io(&path, e))
+/// An exclusive lock on an output folder, held until dropped: an advisory lock (`flock`) on
+/// `dir/.aerobat.lock`, released by the system when the process ends however it ends.
+#[derive(Debug)]
+pub struct DirLock {
+    _file: File,
 }
 
-/// Writes `value` as pretty JSON to `path`.
+/// Creates `dir` and locks it for this process; a folder another aerobat run is writing to is
+/// [`OutputError::Busy`].
+pub fn lock_dir(dir: &Path) -> Result<DirLock, OutputError> {
+    create_dir(dir)?;
+    let path = dir.join(".aerobat.lock");
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .map_err(|e| OutputError::io(&path, e))?;
+    match file.try_lock() {
+        Ok(()) => Ok(DirLock { _file: file }),
+        Err(std::fs::TryLockError::WouldBlock) => Err(OutputError::Busy {
+            path: dir.display().to_string(),
+        }),
+        Err(std::fs::TryLockError::Error(e)) => Err(OutputError::io(&path, e)),
+    }
+}
+
+/// Opens `dir/trace.csv` as a CSV trace writer, under its temporary name until
+/// [`PendingFile::commit`] ([`CsvTraceWriter::into_inner`] gives the file back).
+pub fn trace_writer(dir: &Path) -> Result<CsvTraceWriter<PendingFile>, OutputError> {
+    let path = dir.join("trace.csv");
+    let file = PendingFile::create(&path)?;
+    CsvTraceWriter::new(file).map_err(|e| OutputError::io(&path, e))
+}
+
+/// Writes `value` as pretty JSON to `path`, atomically ([`write_atomic`]).
 pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), OutputError> {
     let text = serde_json::to_string_pretty(value).map_err(|e| OutputError::io(path, e))?;
-    std::fs::write(path, text + "\n").map_err(|e| OutputError::io(path, e))
+    write_atomic(path, (text + "\n").as_bytes())
+}
+
+/// Writes `bytes` to `path` through a [`PendingFile`]: `path` appears complete or not at all.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let mut file = PendingFile::create(path)?;
+    file.write_all(bytes)
+        .map_err(|e| OutputError::io(path, e))?;
+    file.commit()
+}
+
+/// A file written under a temporary name in its final folder (`.<name>.partial`) and renamed
+/// to its name by [`PendingFile::commit`] once flushed and synced; dropped uncommitted (an
+/// error, a panic), the temporary file is removed. A reader never sees a half-written file
+/// under the final name, and a full disk leaves no file that looks complete.
+#[derive(Debug)]
+pub struct PendingFile {
+    path: PathBuf,
+    partial: PathBuf,
+    file: Option<BufWriter<File>>,
+}
+
+impl PendingFile {
+    /// Creates the temporary file for `path`.
+    pub fn create(path: &Path) -> Result<Self, OutputError> {
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let partial = path.with_file_name(format!(".{name}.partial"));
+        let file = File::create(&partial).map_err(|e| OutputError::io(&partial, e))?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            partial,
+            file: Some(BufWriter::new(file)),
+        })
+    }
+
+    /// The final path.
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Flushes, syncs and renames the file to its final name.
+    pub fn commit(mut self) -> Result<(), OutputError> {
+        let file = self.file.take().expect("a pending file is committed once");
+        let file = file
+            .into_inner()
+            .map_err(|e| OutputError::io(&self.path, e.error()))?;
+        file.sync_all()
+            .map_err(|e| OutputError::io(&self.path, e))?;
+        std::fs::rename(&self.partial, &self.path).map_err(|e| OutputError::io(&self.path, e))
+    }
+}
+
+impl Write for PendingFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.file
+            .as_mut()
+            .expect("writes happen before commit")
+            .write(buf)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file
+            .as_mut()
+            .expect("writes happen before commit")
+            .flush()
+    }
+}
+
+impl Drop for PendingFile {
+    fn drop(&mut self) {
+        if self.file.take().is_some() {
+            let _ = std::fs::remove_file(&self.partial);
+        }
+    }
 }
 
 /// One line of the comparison table.
@@ -508,7 +648,7 @@ pub fn compare_text(rows: &[CompareRow]) -> String {
 
 /// Writes the comparison table as CSV.
 pub fn write_compare_csv(path: &Path, rows: &[CompareRow]) -> Result<(), OutputError> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| OutputError::io(path, e))?;
+    let mut w = csv::Writer::from_writer(PendingFile::create(path)?);
     w.write_record(COMPARE_COLUMNS)
         .map_err(|e| OutputError::io(path, e))?;
     for r in rows {
@@ -527,7 +667,9 @@ pub fn write_compare_csv(path: &Path, rows: &[CompareRow]) -> Result<(), OutputE
         ])
         .map_err(|e| OutputError::io(path, e))?;
     }
-    w.flush().map_err(|e| OutputError::io(path, e))
+    w.into_inner()
+        .map_err(|e| OutputError::io(path, e.error()))?
+        .commit()
 }
 
 /// The default output folder of a command: `out/<scenario>-<suffix>`.

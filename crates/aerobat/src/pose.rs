@@ -40,7 +40,7 @@ pub const FILE: &str = "pose.svg";
 /// Writes `pose.svg` of the scene's first track into `dir`; returns its path.
 pub fn write(dir: &Path, scene: &Scene<'_>) -> Result<PathBuf, OutputError> {
     let path = dir.join(FILE);
-    std::fs::write(&path, svg(scene)).map_err(|e| OutputError::io(&path, e))?;
+    crate::output::write_atomic(&path, svg(scene).as_bytes())?;
     Ok(path)
 }
 

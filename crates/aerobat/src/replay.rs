@@ -44,7 +44,7 @@ const PALETTE: [&str; 6] = [
 /// Writes `replay.html` of `scene` into `dir`; returns its path.
 pub fn write(dir: &Path, scene: &Scene<'_>) -> Result<PathBuf, OutputError> {
     let path = dir.join(FILE);
-    std::fs::write(&path, html(scene)).map_err(|e| OutputError::io(&path, e))?;
+    crate::output::write_atomic(&path, html(scene).as_bytes())?;
     Ok(path)
 }
 
