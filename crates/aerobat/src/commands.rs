@@ -13,6 +13,8 @@ use crate::output::{self, CompareRow, OutputError, Recorder, Summary};
 use crate::plot::{self, CompareSeries, PlotInfo};
 use crate::run::{Overrides, Perturbation, Prepared};
 use crate::scenario::{BUILTIN, ControllerKind, Scenario, ScenarioError};
+use crate::view::{Scene, Track};
+use crate::{pose, replay};
 
 /// Why a command could not do its job (a failed flight is not an error: see the summaries).
 #[derive(Debug, thiserror::Error)]
@@ -50,8 +52,10 @@ pub const PROGRESS_MIN_STEPS: f64 = 1e6;
 /// `fly` settings beyond the scenario.
 #[derive(Default)]
 pub struct FlyOptions {
-    /// Draw the SVG plots.
+    /// Draw the SVG plots (with `pose.svg`).
     pub plots: bool,
+    /// Write `replay.html`.
+    pub replay: bool,
     /// Write a trace larger than [`MAX_TRACE_BYTES`].
     pub force: bool,
     /// Called with the simulated time since the start and the duration, s, as a flight of more
@@ -63,6 +67,7 @@ impl core::fmt::Debug for FlyOptions {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.debug_struct("FlyOptions")
             .field("plots", &self.plots)
+            .field("replay", &self.replay)
             .field("force", &self.force)
             .finish_non_exhaustive()
     }
@@ -96,6 +101,16 @@ fn plot_info(p: &Prepared, summary: &Summary) -> PlotInfo {
     }
 }
 
+/// The 3-D scene of `tracks` flown by `p`'s vehicle.
+fn scene<'a>(p: &'a Prepared, tracks: Vec<Track<'a>>) -> Scene<'a> {
+    Scene::new(
+        &p.scenario.name,
+        &p.scenario.vehicle,
+        p.scenario.output,
+        tracks,
+    )
+}
+
 /// Runs `prepared` into `dir`: `trace.csv` streamed during the run, then `summary.json` and the
 /// plots. Returns the summary and the rows kept for plotting.
 fn fly_prepared(
@@ -103,6 +118,7 @@ fn fly_prepared(
     dir: &Path,
     plots: bool,
     progress: Option<output::RowProgress>,
+    replay: bool,
 ) -> Result<(Flight, Vec<aerobat_sim::TraceRow>), CommandError> {
     let _lock = output::lock_dir(dir)?;
     let csv = output::trace_writer(dir)?;
@@ -131,12 +147,14 @@ fn fly_prepared(
     }
     let mut files = vec![trace_path, dir.join("summary.json")];
     output::write_json(&dir.join("summary.json"), &summary)?;
+    let info = plot_info(prepared, &summary);
+    let scene = || scene(prepared, vec![Track::from_plot_info(&info, &rows)]);
     if plots {
-        files.extend(plot::write_run_plots(
-            dir,
-            &rows,
-            &plot_info(prepared, &summary),
-        )?);
+        files.extend(plot::write_run_plots(dir, &rows, &info)?);
+        files.push(pose::write(dir, &scene())?);
+    }
+    if replay {
+        files.push(replay::write(dir, &scene())?);
     }
     Ok((
         Flight {
@@ -148,8 +166,9 @@ fn fly_prepared(
     ))
 }
 
-/// `aerobat fly`: runs `scenario` and writes `trace.csv`, `summary.json` and the plots to `dir`
-/// (default `out/<scenario>-<controller>`). A predicted trace over [`MAX_TRACE_BYTES`] is refused
+/// `aerobat fly`: runs `scenario` and writes `trace.csv`, `summary.json`, the plots (with
+/// `pose.svg`) when `options.plots` and `replay.html` when `options.replay` to `dir` (default
+/// `out/<scenario>-<controller>`). A predicted trace over [`MAX_TRACE_BYTES`] is refused
 /// unless `options.force`.
 ///
 /// # Example
@@ -196,7 +215,7 @@ pub fn fly(
         .progress
         .filter(|_| duration / prepared.config.dt > PROGRESS_MIN_STEPS)
         .map(|p| -> output::RowProgress { Box::new(move |t| p(t - t0, duration)) });
-    fly_prepared(&prepared, &dir, options.plots, progress).map(|(flight, _)| flight)
+    fly_prepared(&prepared, &dir, options.plots, progress, options.replay).map(|(flight, _)| flight)
 }
 
 /// What `compare` produced.
@@ -211,13 +230,15 @@ pub struct Comparison {
 }
 
 /// `aerobat compare`: runs every controller in `kinds` on `scenario` (each into
-/// `dir/<controller>/` like `fly`) and writes `compare.csv`, `compare.md` and `compare.svg`.
+/// `dir/<controller>/` like `fly`) and writes `compare.csv`, `compare.md` and `compare.svg`, and
+/// with `replay` a `replay.html` showing one vehicle per controller.
 /// Kinds that are not available yet get a row saying so.
 pub fn compare(
     scenario: Scenario,
     kinds: &[ControllerKind],
     overrides: Overrides,
     dir: Option<&Path>,
+    replay: bool,
 ) -> Result<Comparison, CommandError> {
     let mut prepared = Vec::new();
     let mut rows = Vec::new();
@@ -242,9 +263,9 @@ pub fn compare(
     let _lock = output::lock_dir(&dir)?;
     let mut traces = Vec::new();
     for p in prepared.iter().flatten() {
-        let (flight, kept) = fly_prepared(p, &dir.join(p.controller.name()), true, None)?;
+        let (flight, kept) = fly_prepared(p, &dir.join(p.controller.name()), true, None, false)?;
         rows.push((p.controller, CompareRow::from_summary(&flight.summary)));
-        traces.push((p.controller, kept));
+        traces.push((p.controller, kept, plot_info(p, &flight.summary)));
     }
     rows.sort_by_key(|(k, _)| kinds.iter().position(|x| x == k));
     let rows: Vec<CompareRow> = rows.into_iter().map(|(_, r)| r).collect();
@@ -261,12 +282,20 @@ pub fn compare(
     )?;
     let series: Vec<CompareSeries<'_>> = traces
         .iter()
-        .map(|(k, r)| CompareSeries {
+        .map(|(k, r, _)| CompareSeries {
             controller: k.name(),
             rows: r,
         })
         .collect();
     plot::write_compare_plot(&files[2], &scenario.name, &series)?;
+    let mut files = files;
+    if let (true, Some(first)) = (replay, prepared.iter().flatten().next()) {
+        let tracks = traces
+            .iter()
+            .map(|(_, r, info)| Track::from_plot_info(info, r))
+            .collect();
+        files.push(replay::write(&dir, &scene(first, tracks))?);
+    }
     Ok(Comparison { rows, dir, files })
 }
 
