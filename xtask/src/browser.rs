@@ -1,4 +1,5 @@
-//! `cargo xtask browser`: the real-browser test of the replay pages. Builds the release CLI,
+//! `cargo xtask browser`: the real-browser test of the replay pages. Builds the CLI (the dev
+//! profile, which `cargo test --workspace` has already built, so CI compiles nothing twice),
 //! writes `replay.html` of `paper`, of `loop` and of a `loop` comparison into
 //! `target/browser/`, installs the test's npm packages (`npm ci`, once) and runs
 //! `crates/aerobat/tests/browser/replay.test.mjs` with Node against headless Chromium
@@ -32,20 +33,12 @@ pub fn test(root: &Path) -> Result<(), String> {
     }
     crate::cargo(
         root,
-        &[
-            "build",
-            "--release",
-            "--locked",
-            "-p",
-            "aerobat",
-            "--bin",
-            "aerobat",
-        ],
+        &["build", "--locked", "-p", "aerobat", "--bin", "aerobat"],
         &[],
     )?;
     let out = root.join("target").join("browser");
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let cli = root.join("target").join("release").join("aerobat");
+    let cli = root.join("target").join("debug").join("aerobat");
     let cli = cli.to_str().ok_or("the target path is not UTF-8")?;
     let dir = |name: &str| out.join(name).to_string_lossy().into_owned();
     for (args, name) in [
@@ -66,7 +59,7 @@ pub fn test(root: &Path) -> Result<(), String> {
         let target = dir(name);
         let mut all = args.clone();
         all.extend(["--out", &target]);
-        run(root, cli, &all, "the release CLI was just built")?;
+        run(root, cli, &all, "the CLI was just built")?;
         println!(
             "xtask browser: wrote {target}/replay.html ({:.2} s with the flight)",
             t.elapsed().as_secs_f64()
