@@ -158,6 +158,10 @@ impl DynamicFeedback {
 impl Controller for DynamicFeedback {
     type State = Vector2<f64>;
 
+    fn singularity_margin_meaning(&self) -> &'static str {
+        "1 + D_zz (0 = body thrust axis antipodal to the reference)"
+    }
+
     /// r_R⁽⁴⁾ in the snap command (19), ω̄_R and ω̄̇_R in the inversion: [`ReferenceOrder::Snap`].
     fn reference_order(&self) -> ReferenceOrder {
         ReferenceOrder::Snap

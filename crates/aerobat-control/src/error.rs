@@ -17,7 +17,7 @@ pub enum ControlDesignError {
     /// A pole is not in the open left half plane: the error dynamics would not be asymptotically
     /// stable.
     #[error(
-        "pole {index} has real part {re} >= 0 (the error dynamics would not be asymptotically stable)"
+        "pole {index} has real part {re} >= 0; a pole must have a negative real part (asymptotically stable error dynamics)"
     )]
     UnstablePole {
         /// Position of the pole in the list given.

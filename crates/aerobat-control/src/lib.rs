@@ -21,6 +21,7 @@ mod dynamic;
 mod error;
 mod gains;
 mod inversion;
+mod law;
 mod quasi_static;
 mod thresholds;
 
@@ -35,6 +36,7 @@ pub use gains::{
     DEFAULT_POLE, DynamicGains, Pole, QuasiStaticGains, ScalarGains, characteristic_polynomial,
 };
 pub use inversion::{AttitudeError, Inversion, invert, torque_for};
+pub use law::{BuiltLaw, ControllerConfig, ControllerConfigError, ControllerKind, Law, LawVisitor};
 pub use quasi_static::QuasiStaticFeedback;
 pub use thresholds::{
     DEFAULT_ANTIPODAL_THRESHOLD, DEFAULT_FREE_FALL_THRESHOLD, DEFAULT_ORTHOGONAL_THRESHOLD,

@@ -240,6 +240,10 @@ impl QuasiStaticFeedback {
 impl Controller for QuasiStaticFeedback {
     type State = ();
 
+    fn singularity_margin_meaning(&self) -> &'static str {
+        "D_zz (0 = body thrust axis orthogonal to the reference)"
+    }
+
     /// ω̄_R to its third derivative in the transport terms: [`ReferenceOrder::Full`].
     fn reference_order(&self) -> ReferenceOrder {
         ReferenceOrder::Full

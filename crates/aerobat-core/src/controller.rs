@@ -119,6 +119,12 @@ pub trait Controller {
     fn signed_singular_set(&self) -> Option<Singularity> {
         None
     }
+    /// What [`Diagnostics::singularity_margin`] measures, in one line for people (e.g.
+    /// `"1 + D_zz (0 = body thrust axis antipodal to the reference)"`): each law defines its
+    /// own margin. The default says only that it is the distance to the law's singular set.
+    fn singularity_margin_meaning(&self) -> &'static str {
+        "distance to the law's own singular set"
+    }
     /// Evaluates the law. Must not allocate or panic; never returns NaN.
     fn evaluate(
         &self,
@@ -151,6 +157,9 @@ impl<C: Controller + ?Sized> Controller for &C {
     }
     fn signed_singular_set(&self) -> Option<Singularity> {
         (**self).signed_singular_set()
+    }
+    fn singularity_margin_meaning(&self) -> &'static str {
+        (**self).singularity_margin_meaning()
     }
     fn evaluate(
         &self,

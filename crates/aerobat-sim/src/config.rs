@@ -64,7 +64,7 @@ impl NoiseConfig {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(SimError::InvalidConfig {
                     field,
-                    value,
+                    value: Some(value),
                     reason: "must be finite and non-negative",
                 });
             }
@@ -206,7 +206,7 @@ impl SimConfig {
         let bad = |field, value, reason| {
             Err(SimError::InvalidConfig {
                 field,
-                value,
+                value: Some(value),
                 reason,
             })
         };
@@ -252,11 +252,11 @@ impl SimConfig {
             }
             None => {
                 if self.noise.is_some() {
-                    return bad(
-                        "noise",
-                        f64::NAN,
-                        "needs a control period (sampled-data mode)",
-                    );
+                    return Err(SimError::InvalidConfig {
+                        field: "noise",
+                        value: None,
+                        reason: "needs a control period (sampled-data mode)",
+                    });
                 }
                 if self.command_delay_periods > 0 {
                     return bad(

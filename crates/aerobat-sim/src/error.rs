@@ -66,12 +66,12 @@ pub enum SimError {
         what: &'static str,
     },
     /// A configuration value is out of range.
-    #[error("invalid simulation config: {field} = {value} {reason}")]
+    #[error("invalid simulation config: {field}{} {reason}", value_text(.value))]
     InvalidConfig {
         /// The configuration field.
         field: &'static str,
-        /// Its value (NaN for a field that is not a number, e.g. `noise` without a period).
-        value: f64,
+        /// Its value (`None` for a field that is not a number, e.g. `noise` without a period).
+        value: Option<f64>,
         /// What is wrong with it.
         reason: &'static str,
     },
@@ -89,6 +89,11 @@ pub enum SimError {
         /// The builder's message.
         message: String,
     },
+}
+
+/// ` = v` for a numeric field's value, nothing otherwise.
+fn value_text(value: &Option<f64>) -> String {
+    value.map_or_else(String::new, |v| format!(" = {v}"))
 }
 
 impl SimError {

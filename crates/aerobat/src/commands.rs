@@ -50,7 +50,7 @@ fn plot_info(p: &Prepared, summary: &Summary) -> PlotInfo {
             p.scenario.vehicle.rotor_force_min,
             p.scenario.vehicle.rotor_force_max,
         ),
-        singularity_margin: output::singularity_margin_definition(p.controller).to_string(),
+        singularity_margin: p.law.singularity_margin_meaning().to_string(),
         failure: summary
             .failure
             .as_ref()
@@ -143,7 +143,6 @@ pub struct Comparison {
 
 /// `aerobat compare`: runs every controller in `kinds` on `scenario` (each into
 /// `dir/<controller>/` like `fly`) and writes `compare.csv`, `compare.md` and `compare.svg`.
-/// Kinds that are not available yet get a row saying so.
 pub fn compare(
     scenario: Scenario,
     kinds: &[ControllerKind],
@@ -157,14 +156,7 @@ pub fn compare(
             controller: Some(kind),
             ..overrides
         };
-        match Prepared::new(scenario.clone(), o) {
-            Ok(p) => prepared.push(Some(p)),
-            Err(e) if !kind.is_available() => {
-                rows.push((kind, CompareRow::unavailable(kind, &e.to_string())));
-                prepared.push(None);
-            }
-            Err(e) => return Err(e.into()),
-        }
+        prepared.push(Prepared::new(scenario.clone(), o)?);
     }
     let dir = dir.map_or_else(
         || output::default_dir(&scenario.name, "compare"),
@@ -172,7 +164,7 @@ pub fn compare(
     );
     output::create_dir(&dir)?;
     let mut traces = Vec::new();
-    for p in prepared.iter().flatten() {
+    for p in &prepared {
         let (flight, kept) = fly_prepared(p, &dir.join(p.controller.name()), true)?;
         rows.push((p.controller, CompareRow::from_summary(&flight.summary)));
         traces.push((p.controller, kept));
@@ -504,12 +496,7 @@ pub fn list() -> String {
     }
     s.push_str("\ncontrollers (--controller KIND):\n");
     for k in ControllerKind::ALL {
-        let note = if k.is_available() {
-            ""
-        } else {
-            " [not available yet]"
-        };
-        s.push_str(&format!("  {:<12}  {}{note}\n", k.name(), k.description()));
+        s.push_str(&format!("  {:<12}  {}\n", k.name(), k.description()));
     }
     s
 }

@@ -9,8 +9,9 @@ use std::path::{Path, PathBuf};
 
 use aerobat_sim::{CsvTraceWriter, Metrics, RunReport, SimError, TraceRow, TraceSink};
 
-use crate::run::{PolesUsed, Prepared};
-use crate::scenario::ControllerKind;
+use aerobat_control::Pole;
+
+use crate::run::Prepared;
 
 /// Why an output could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -164,7 +165,7 @@ pub struct Summary {
     pub max_tilt_angle: Option<f64>,
     /// Minimum free-fall margin (specific thrust the law uses), m/s².
     pub min_free_fall_margin: Option<f64>,
-    /// Minimum distance to the law's own singular set (see `singularity_margin_definition`).
+    /// Minimum distance to the law's own singular set (see `singularity_margin_definition`, the law's own).
     pub min_singularity_margin: Option<f64>,
     /// What the singularity margin measures.
     pub singularity_margin_definition: String,
@@ -174,18 +175,6 @@ pub struct Summary {
     pub peak_rotor_force: Option<f64>,
     /// Wall-clock time of the simulation, s.
     pub wall_time_s: f64,
-}
-
-/// What the singularity margin of a controller kind measures.
-#[must_use]
-pub fn singularity_margin_definition(kind: ControllerKind) -> &'static str {
-    match kind {
-        ControllerKind::Dynamic => "1 + D_zz (0 = body thrust axis antipodal to the reference)",
-        ControllerKind::QuasiStatic => "D_zz (0 = body thrust axis orthogonal to the reference)",
-        ControllerKind::Inertial => "R_zz (0 = thrust axis horizontal)",
-        ControllerKind::Euler => "cos(pitch) (0 = gimbal lock)",
-        ControllerKind::Lee => "‖b3d × b1‖ (0 = heading construction undefined)",
-    }
 }
 
 /// A finite value or `None`.
@@ -231,8 +220,7 @@ impl Summary {
             max_tilt_angle: get(|m| m.max_tilt_angle),
             min_free_fall_margin: get(|m| m.min_free_fall_margin),
             min_singularity_margin: get(|m| m.min_singularity_margin),
-            singularity_margin_definition: singularity_margin_definition(prepared.controller)
-                .to_string(),
+            singularity_margin_definition: prepared.law.singularity_margin_meaning().to_string(),
             saturated_time: get(|m| m.saturated_time),
             peak_rotor_force: get(|m| m.peak_rotor_force),
             wall_time_s,
@@ -320,9 +308,16 @@ pub fn short(v: f64) -> String {
     }
 }
 
-/// The poles as JSON: numbers for real poles, `{re, im}` for pairs.
-fn poles_json(p: &PolesUsed) -> serde_json::Value {
-    serde_json::to_value(p).unwrap_or(serde_json::Value::Null)
+/// The poles as JSON, one key per list: numbers for real poles, `{re, im}` for pairs.
+fn poles_json(lists: &[(&'static str, Vec<Pole>)]) -> serde_json::Value {
+    lists
+        .iter()
+        .map(|(name, poles)| {
+            let value = serde_json::to_value(poles).unwrap_or(serde_json::Value::Null);
+            ((*name).to_string(), value)
+        })
+        .collect::<serde_json::Map<_, _>>()
+        .into()
 }
 
 /// The poles in one line, e.g. `position [-1.5, -1.5, -1.5, -1.5], delta [-1.5, -1.5]`.
@@ -360,7 +355,7 @@ pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), Out
 pub struct CompareRow {
     /// Controller kind.
     pub controller: String,
-    /// "completed", "failed" or "not available".
+    /// "completed" or "failed".
     pub status: String,
     /// Failure instant, s.
     pub failed_at: Option<f64>,
@@ -398,23 +393,6 @@ impl CompareRow {
             min_free_fall_margin: s.min_free_fall_margin,
             min_singularity_margin: s.min_singularity_margin,
             saturated_time: s.saturated_time,
-        }
-    }
-
-    /// The row of a controller that could not run.
-    #[must_use]
-    pub fn unavailable(kind: ControllerKind, reason: &str) -> Self {
-        Self {
-            controller: kind.name().to_string(),
-            status: "not available".to_string(),
-            failed_at: None,
-            cause: reason.to_string(),
-            max_position_error: None,
-            rms_position_error: None,
-            final_position_error: None,
-            min_free_fall_margin: None,
-            min_singularity_margin: None,
-            saturated_time: None,
         }
     }
 

@@ -3,20 +3,17 @@
 //! key, before anything is written), and [`Prepared::run`] simulates it, streaming rows to any
 //! [`TraceSink`].
 //!
-//! The simulator is generic over plant and controller types; the one place that turns the
-//! run-time choice (controller kind × instantaneous or lagged rotors) into concrete types is
-//! `Prepared::run_with`. A new controller kind is one variant of [`Law`] and one match arm.
+//! The simulator is generic over plant and controller types. The run-time choices reach it in
+//! two steps, N + M instead of N × M: [`Law::visit`] (the control crate's one match over laws)
+//! calls `Flight::visit`, generic over the law, which chooses the plant variant (instantaneous
+//! or lagged rotors) in one match. A new law adds nothing here.
 //!
 //! Initial state at t₀ (the trajectory's start): r(0) = r_R + d(0), v(0) = ṙ_R + ḋ(0),
 //! R(0) = R_R·D₀ with D₀ = Rot(u, α₀)·Rz(δ₀) (tilt α₀ about the horizontal reference axis u,
 //! twist δ₀ about body z — exactly the tilt–twist factors P·Δ of D), and ω(0) = D₀ᵀ ω̄_R + ω_err,
 //! so that the attitude-rate error ω_D = ω − Dᵀω̄_R is ω_err.
 
-use aerobat_control::{
-    ControlDesignError, DynamicFeedback, DynamicGains, EulerCascade, EulerGains,
-    InertialQuasiStatic, LeeController, LeeGains, Pole, QuasiStaticFeedback, QuasiStaticGains,
-    ScalarGains,
-};
+use aerobat_control::{BuiltLaw, Law, LawVisitor, Pole};
 use aerobat_core::{Controller, Plant, Reference, ReferenceError, RigidBodyParams, RigidBodyState};
 use aerobat_flat::{
     BarrelRoll, Circle, DynTrajectory, FigureEight, FlatReference, Heading, Hover, Line, MinSnap,
@@ -27,7 +24,7 @@ use aerobat_sim::{Integrator, NoiseConfig, RunReport, SimConfig, SimError, Simul
 use nalgebra::{Rotation3, Unit, Vector3};
 
 use crate::scenario::{
-    ControllerKind, HeadingSpec, PoleSpec, Scenario, ScenarioError, Shape, Timing, WindSpec,
+    ControllerKind, HeadingSpec, Scenario, ScenarioError, Shape, Timing, WindSpec,
 };
 
 /// Command-line overrides of a scenario.
@@ -43,70 +40,6 @@ pub struct Overrides {
 
 /// The reference every run of a scenario tracks.
 pub type ScenarioReference = FlatReference<DynTrajectory>;
-
-/// A control law, ready to run.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Law {
-    /// The dynamic feedback (§4.1).
-    Dynamic(DynamicFeedback),
-    /// The quasi-static feedback (§4.2).
-    QuasiStatic(QuasiStaticFeedback),
-    /// Lee et al.'s SE(3) controller (baseline, the scenario's translation and attitude poles).
-    Lee(LeeController),
-    /// The inertial-frame quasi-static feedback (baseline, the scenario's quasi-static poles).
-    Inertial(InertialQuasiStatic),
-    /// The Euler-angle cascade (baseline, the scenario's translation and attitude poles).
-    Euler(EulerCascade),
-}
-
-/// The poles a run uses, for the summary (rad/s; a pair is `re ± i·im`).
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct PolesUsed {
-    /// Dynamic: the 4 poles of (19) on every world axis.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub position: Option<Vec<PoleSpec>>,
-    /// Quasi-static: the 2 poles of (21a) along ē_z.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub along: Option<Vec<PoleSpec>>,
-    /// Quasi-static: the 4 poles of (21b) along ē_x and ē_y.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub lateral: Option<Vec<PoleSpec>>,
-    /// The 2 poles of the torsion dynamics (17) (moving-frame and inertial laws).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub delta: Vec<PoleSpec>,
-    /// Baselines (Lee, Euler): the 2 poles of the translational loop.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub translation: Option<Vec<PoleSpec>>,
-    /// Baselines (Lee, Euler): the 2 poles of the attitude loop.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub attitude: Option<Vec<PoleSpec>>,
-}
-
-/// The poles a scalar gain set was designed from.
-fn specs<const N: usize>(g: &ScalarGains<N>) -> Vec<PoleSpec> {
-    g.poles()
-        .iter()
-        .map(|p| match *p {
-            Pole::Real(re) => PoleSpec::Real(re),
-            Pole::ConjugatePair { re, im } => PoleSpec::Pair { re, im },
-        })
-        .collect()
-}
-
-impl serde::Serialize for PoleSpec {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeStruct;
-        match *self {
-            PoleSpec::Real(p) => s.serialize_f64(p),
-            PoleSpec::Pair { re, im } => {
-                let mut st = s.serialize_struct("Pair", 2)?;
-                st.serialize_field("re", &re)?;
-                st.serialize_field("im", &im)?;
-                st.end()
-            }
-        }
-    }
-}
 
 /// One run's perturbation of the nominal scenario (Monte Carlo campaigns).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -159,8 +92,8 @@ pub struct Prepared {
     pub controller: ControllerKind,
     /// The law with its gains and model.
     pub law: Law,
-    /// The poles used.
-    pub poles: PolesUsed,
+    /// The pole lists the law was designed from (name, poles), for the summary.
+    pub poles: Vec<(&'static str, Vec<Pole>)>,
     /// The reference.
     pub reference: ScenarioReference,
     /// The initial rigid-body state.
@@ -187,40 +120,6 @@ impl core::fmt::Debug for Prepared {
 
 fn invalid(path: &str, reason: impl core::fmt::Display) -> ScenarioError {
     ScenarioError::invalid(path, reason.to_string())
-}
-
-fn pole(p: &PoleSpec) -> Pole {
-    match *p {
-        PoleSpec::Real(re) => Pole::Real(re),
-        PoleSpec::Pair { re, im } => Pole::ConjugatePair { re, im },
-    }
-}
-
-fn poles(list: &[PoleSpec]) -> Vec<Pole> {
-    list.iter().map(pole).collect()
-}
-
-/// Maps a gain-design error to the pole list it came from (`default` when it names none).
-fn design_error(default: &str, err: &ControlDesignError) -> ScenarioError {
-    let path = match err {
-        ControlDesignError::WrongPoleCount { subsystem, .. } => {
-            if subsystem.contains("twist") {
-                "controller.delta_poles"
-            } else if subsystem.contains("translation") {
-                "controller.translation_poles"
-            } else if subsystem.contains("attitude") {
-                "controller.attitude_poles"
-            } else if subsystem.contains("lateral") {
-                "controller.lateral_poles"
-            } else if subsystem.contains("along") {
-                "controller.along_poles"
-            } else {
-                "controller.position_poles"
-            }
-        }
-        _ => default,
-    };
-    invalid(path, err)
 }
 
 /// The position trajectory of a shape.
@@ -359,21 +258,6 @@ impl Prepared {
     /// ```
     pub fn new(scenario: Scenario, overrides: Overrides) -> Result<Self, ScenarioError> {
         let controller = overrides.controller.unwrap_or(scenario.controller.kind);
-        if !controller.is_available() {
-            return Err(invalid(
-                "controller.kind",
-                format!(
-                    "\"{controller}\" ({}) is not available yet; available: {}",
-                    controller.description(),
-                    ControllerKind::ALL
-                        .iter()
-                        .filter(|k| k.is_available())
-                        .map(|k| k.name())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            ));
-        }
         let sim = &scenario.simulation;
         let dt = match overrides.dt {
             Some(dt) if !(dt.is_finite() && dt > 0.0) => {
@@ -427,78 +311,13 @@ impl Prepared {
             None => RigidBodyParams::new(scenario.vehicle.mass, scenario.vehicle.inertia),
         }
         .map_err(|e| invalid("model", e))?;
-        let c = &scenario.controller;
-        let (law, poles_used) = match controller {
-            ControllerKind::Dynamic => {
-                let gains =
-                    DynamicGains::from_poles(&poles(&c.position_poles), &poles(&c.delta_poles))
-                        .map_err(|e| design_error("controller.position_poles", &e))?;
-                (
-                    Law::Dynamic(DynamicFeedback::new(model, gains)),
-                    PolesUsed {
-                        position: Some(c.position_poles.clone()),
-                        along: None,
-                        lateral: None,
-                        delta: c.delta_poles.clone(),
-                        translation: None,
-                        attitude: None,
-                    },
-                )
-            }
-            // The inertial-frame law is the quasi-static solve in world coordinates: same poles.
-            ControllerKind::QuasiStatic | ControllerKind::Inertial => {
-                let gains = QuasiStaticGains::from_poles(
-                    &poles(&c.along_poles),
-                    &poles(&c.lateral_poles),
-                    &poles(&c.delta_poles),
-                )
-                .map_err(|e| design_error("controller", &e))?;
-                let law = if controller == ControllerKind::Inertial {
-                    Law::Inertial(InertialQuasiStatic::new(model, gains))
-                } else {
-                    Law::QuasiStatic(QuasiStaticFeedback::new(model, gains))
-                };
-                (
-                    law,
-                    PolesUsed {
-                        position: None,
-                        along: Some(c.along_poles.clone()),
-                        lateral: Some(c.lateral_poles.clone()),
-                        delta: c.delta_poles.clone(),
-                        translation: None,
-                        attitude: None,
-                    },
-                )
-            }
-            ControllerKind::Lee => {
-                let gains =
-                    LeeGains::from_poles(&poles(&c.translation_poles), &poles(&c.attitude_poles))
-                        .map_err(|e| design_error("controller", &e))?;
-                let used = PolesUsed {
-                    position: None,
-                    along: None,
-                    lateral: None,
-                    delta: Vec::new(),
-                    translation: Some(specs(gains.position())),
-                    attitude: Some(specs(gains.attitude())),
-                };
-                (Law::Lee(LeeController::new(model, gains)), used)
-            }
-            ControllerKind::Euler => {
-                let gains =
-                    EulerGains::from_poles(&poles(&c.translation_poles), &poles(&c.attitude_poles))
-                        .map_err(|e| design_error("controller", &e))?;
-                let used = PolesUsed {
-                    position: None,
-                    along: None,
-                    lateral: None,
-                    delta: Vec::new(),
-                    translation: Some(specs(gains.position())),
-                    attitude: Some(specs(gains.attitude())),
-                };
-                (Law::Euler(EulerCascade::new(model, gains)), used)
-            }
-        };
+        let BuiltLaw {
+            law,
+            poles: poles_used,
+        } = scenario
+            .controller
+            .build(controller, model)
+            .map_err(|e| crate::scenario::controller_error(&scenario.controller, &e))?;
 
         let r0 = reference
             .sample(t0)
@@ -679,7 +498,7 @@ impl Prepared {
         RunReport {
             result: Err(SimError::InvalidConfig {
                 field,
-                value: f64::NAN,
+                value: None,
                 reason,
             }),
             t_end: self.config.t0,
@@ -689,46 +508,67 @@ impl Prepared {
         }
     }
 
-    /// The single dispatch point from run-time choices to concrete simulator types.
+    /// Runs `plant` from `x0`: the law's visit chooses the controller type, [`Flight`] the
+    /// plant variant.
     fn run_with<S: TraceSink + ?Sized>(
         &self,
         plant: Quadrotor,
         x0: &RigidBodyState,
         sink: &mut S,
     ) -> RunReport {
-        match (self.law, self.motor_lag) {
-            (Law::Dynamic(c), None) => self.simulate(plant, c, x0, sink),
-            (Law::Dynamic(c), Some(lag)) => self.simulate(plant.with_motor_lag(lag), c, x0, sink),
-            (Law::QuasiStatic(c), None) => self.simulate(plant, c, x0, sink),
-            (Law::QuasiStatic(c), Some(lag)) => {
-                self.simulate(plant.with_motor_lag(lag), c, x0, sink)
-            }
-            (Law::Lee(c), None) => self.simulate(plant, c, x0, sink),
-            (Law::Lee(c), Some(lag)) => self.simulate(plant.with_motor_lag(lag), c, x0, sink),
-            (Law::Inertial(c), None) => self.simulate(plant, c, x0, sink),
-            (Law::Inertial(c), Some(lag)) => self.simulate(plant.with_motor_lag(lag), c, x0, sink),
-            (Law::Euler(c), None) => self.simulate(plant, c, x0, sink),
-            (Law::Euler(c), Some(lag)) => self.simulate(plant.with_motor_lag(lag), c, x0, sink),
+        self.law.visit(Flight {
+            prepared: self,
+            plant,
+            x0,
+            sink,
+        })
+    }
+}
+
+/// One run of a prepared scenario, waiting for its concrete law ([`LawVisitor`]).
+struct Flight<'a, S: TraceSink + ?Sized> {
+    prepared: &'a Prepared,
+    plant: Quadrotor,
+    x0: &'a RigidBodyState,
+    sink: &'a mut S,
+}
+
+impl<S: TraceSink + ?Sized> LawVisitor for Flight<'_, S> {
+    type Output = RunReport;
+
+    /// The one choice of plant variant.
+    fn visit<C: Controller + Copy + core::fmt::Debug>(self, controller: C) -> RunReport {
+        let Flight {
+            prepared,
+            plant,
+            x0,
+            sink,
+        } = self;
+        match prepared.motor_lag {
+            None => simulate(prepared, plant, controller, x0, sink),
+            Some(lag) => simulate(prepared, plant.with_motor_lag(lag), controller, x0, sink),
         }
     }
+}
 
-    fn simulate<P: Plant, C: Controller, S: TraceSink + ?Sized>(
-        &self,
-        plant: P,
-        controller: C,
-        x0: &RigidBodyState,
-        sink: &mut S,
-    ) -> RunReport {
-        match Simulation::new(plant, controller, &self.reference, *x0, self.config) {
-            Ok(sim) => sim.run(sink),
-            Err(e) => RunReport {
-                result: Err(e),
-                t_end: self.config.t0,
-                steps: 0,
-                metrics: None,
-                final_rigid_body: *x0,
-            },
-        }
+/// Simulates `prepared` with concrete plant and controller types.
+fn simulate<P: Plant, C: Controller, S: TraceSink + ?Sized>(
+    prepared: &Prepared,
+    plant: P,
+    controller: C,
+    x0: &RigidBodyState,
+    sink: &mut S,
+) -> RunReport {
+    let config = prepared.config;
+    match Simulation::new(plant, controller, &prepared.reference, *x0, config) {
+        Ok(sim) => sim.run(sink),
+        Err(e) => RunReport {
+            result: Err(e),
+            t_end: config.t0,
+            steps: 0,
+            metrics: None,
+            final_rigid_body: *x0,
+        },
     }
 }
 

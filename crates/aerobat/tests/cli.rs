@@ -1,5 +1,5 @@
 //! The CLI's behaviour at its edges: bad scenario files (each message names the field, the exit
-//! status is non-zero and nothing is written), controllers that are not available yet, a flight
+//! status is non-zero and nothing is written), an unknown controller, a flight
 //! that fails (partial trace, failed summary, exit status 2), `list`, `show`, `compare` and
 //! `campaign`.
 

@@ -366,6 +366,10 @@ impl EulerCascade {
 impl Controller for EulerCascade {
     type State = ();
 
+    fn singularity_margin_meaning(&self) -> &'static str {
+        "cos(pitch) (0 = gimbal lock)"
+    }
+
     /// r_R⁽⁴⁾ (the force jet) and ω̄_R, ω̄̇_R (the heading jet): [`ReferenceOrder::Snap`].
     fn reference_order(&self) -> ReferenceOrder {
         ReferenceOrder::Snap

@@ -145,6 +145,10 @@ impl InertialQuasiStatic {
 impl Controller for InertialQuasiStatic {
     type State = ();
 
+    fn singularity_margin_meaning(&self) -> &'static str {
+        "R_zz (0 = thrust axis horizontal)"
+    }
+
     /// r_R⁽⁴⁾ and ω̄_R, ω̄̇_R (the twist feedback's inversion): [`ReferenceOrder::Snap`].
     fn reference_order(&self) -> ReferenceOrder {
         ReferenceOrder::Snap

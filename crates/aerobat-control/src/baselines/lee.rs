@@ -342,6 +342,10 @@ impl LeeController {
 impl Controller for LeeController {
     type State = ();
 
+    fn singularity_margin_meaning(&self) -> &'static str {
+        "‖b3d × b1‖ (0 = heading construction undefined)"
+    }
+
     /// r_R⁽⁴⁾ (the force jet) and ω̄_R, ω̄̇_R (the heading jet): [`ReferenceOrder::Snap`].
     fn reference_order(&self) -> ReferenceOrder {
         ReferenceOrder::Snap

@@ -19,127 +19,11 @@ use std::path::Path;
 use aerobat_plant::VehicleSpec;
 use nalgebra::{Matrix3, Vector3};
 
+pub use aerobat_control::{ControllerConfig, ControllerKind, Pole};
 pub use builtin::{BUILTIN, Builtin, builtin};
 pub use error::ScenarioError;
+pub(crate) use validate::controller_error;
 pub use validate::{DEFAULT_DT, MAX_STEPS};
-
-/// The controller families a scenario can ask for.
-///
-/// `Lee`, `Inertial` and `Euler` are the baselines of the control crate (flown with its default
-/// gains; `Inertial` reads the quasi-static pole lists). A kind whose law is not implemented yet
-/// returns `false` from [`ControllerKind::is_available`] and is reported as "not available yet".
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum ControllerKind {
-    /// The moving-frame dynamic feedback (§4.1).
-    Dynamic,
-    /// The moving-frame quasi-static feedback (§4.2).
-    QuasiStatic,
-    /// Lee et al.'s geometric SE(3) controller (baseline).
-    Lee,
-    /// The inertial-frame quasi-static feedback (baseline).
-    Inertial,
-    /// The Euler-angle cascade (baseline).
-    Euler,
-}
-
-impl ControllerKind {
-    /// Every kind, in the order `aerobat compare` runs them.
-    pub const ALL: [ControllerKind; 5] = [
-        Self::Dynamic,
-        Self::QuasiStatic,
-        Self::Lee,
-        Self::Inertial,
-        Self::Euler,
-    ];
-
-    /// The name used in files and on the command line.
-    ///
-    /// # Example
-    /// ```
-    /// use aerobat::scenario::ControllerKind;
-    /// assert_eq!(ControllerKind::QuasiStatic.name(), "quasi-static");
-    /// assert_eq!("quasi-static".parse::<ControllerKind>(), Ok(ControllerKind::QuasiStatic));
-    /// ```
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Dynamic => "dynamic",
-            Self::QuasiStatic => "quasi-static",
-            Self::Lee => "lee",
-            Self::Inertial => "inertial",
-            Self::Euler => "euler",
-        }
-    }
-
-    /// One line describing the law.
-    #[must_use]
-    pub fn description(self) -> &'static str {
-        match self {
-            Self::Dynamic => "moving-frame dynamic feedback (Konz & Rudolph §4.1)",
-            Self::QuasiStatic => "moving-frame quasi-static feedback (Konz & Rudolph §4.2)",
-            Self::Lee => "Lee et al. geometric SE(3) tracking (baseline)",
-            Self::Inertial => "inertial-frame quasi-static feedback (baseline)",
-            Self::Euler => "Euler-angle cascade (baseline)",
-        }
-    }
-
-    /// `true` when the control crate implements this kind (wire a new kind in
-    /// [`crate::run`] and here).
-    #[must_use]
-    pub fn is_available(self) -> bool {
-        // Every kind is wired; a kind added to the enum starts here as `false`.
-        match self {
-            Self::Dynamic | Self::QuasiStatic | Self::Lee | Self::Inertial | Self::Euler => true,
-        }
-    }
-
-    /// The names of every kind, comma-separated.
-    #[must_use]
-    pub fn names() -> String {
-        Self::ALL.map(Self::name).join(", ")
-    }
-}
-
-impl core::fmt::Display for ControllerKind {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl core::str::FromStr for ControllerKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        Self::ALL
-            .into_iter()
-            .find(|k| k.name() == s)
-            .ok_or_else(|| format!("unknown controller `{s}`; allowed: {}", Self::names()))
-    }
-}
-
-/// A pole of a designed error dynamics, rad/s.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum PoleSpec {
-    /// A real pole.
-    Real(f64),
-    /// The conjugate pair re ± i·im (counts as two poles).
-    Pair {
-        /// Real part, rad/s.
-        re: f64,
-        /// Imaginary part, rad/s.
-        im: f64,
-    },
-}
-
-impl PoleSpec {
-    /// 1 for a real pole, 2 for a pair.
-    #[must_use]
-    pub fn order(&self) -> usize {
-        match self {
-            Self::Real(_) => 1,
-            Self::Pair { .. } => 2,
-        }
-    }
-}
 
 /// The position trajectory of a scenario (validated parameters).
 #[derive(Debug, Clone, PartialEq)]
@@ -311,26 +195,6 @@ impl Default for InitialError {
     }
 }
 
-/// The controller and its poles. Each law reads its own pole lists, so one file serves every
-/// controller (`aerobat compare`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct ControllerSpec {
-    /// The kind to fly with by default.
-    pub kind: ControllerKind,
-    /// Dynamic feedback: poles of (19) on each world axis.
-    pub position_poles: Vec<PoleSpec>,
-    /// Both: poles of the torsion dynamics (17).
-    pub delta_poles: Vec<PoleSpec>,
-    /// Quasi-static: poles of (21a) along ē_z.
-    pub along_poles: Vec<PoleSpec>,
-    /// Quasi-static: poles of (21b) along ē_x, ē_y.
-    pub lateral_poles: Vec<PoleSpec>,
-    /// Baselines (Lee, Euler): poles of the translational loop.
-    pub translation_poles: Vec<PoleSpec>,
-    /// Baselines (Lee, Euler): poles of the attitude loop.
-    pub attitude_poles: Vec<PoleSpec>,
-}
-
 /// The controller's model of the vehicle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModelSpec {
@@ -463,8 +327,8 @@ pub struct Scenario {
     pub heading: HeadingSpec,
     /// The initial error.
     pub initial_error: InitialError,
-    /// The controller.
-    pub controller: ControllerSpec,
+    /// The controller: the kind and every law's poles.
+    pub controller: ControllerConfig,
     /// The controller's model (None = the vehicle's mass and inertia).
     pub model: Option<ModelSpec>,
     /// The simulation.

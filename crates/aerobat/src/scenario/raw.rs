@@ -5,7 +5,7 @@
 //! the validation rejects keys that the chosen kind does not read.
 
 use serde::Deserialize;
-use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
+use serde::de::{self, Deserializer, SeqAccess, Visitor};
 
 /// A 3-vector as written: `[x, y, z]`.
 pub type Vec3 = [f64; 3];
@@ -28,8 +28,8 @@ pub struct ScenarioFile {
     pub heading: Option<HeadingFile>,
     /// `[initial_error]`.
     pub initial_error: Option<InitialErrorFile>,
-    /// `[controller]`.
-    pub controller: Option<ControllerFile>,
+    /// `[controller]` (the control crate's own configuration).
+    pub controller: Option<aerobat_control::ControllerConfig>,
     /// `[model]`.
     pub model: Option<ModelFile>,
     /// `[simulation]`.
@@ -164,26 +164,6 @@ pub struct InitialErrorFile {
     pub omega: Option<Vec3>,
 }
 
-/// `[controller]`.
-#[derive(Debug, Clone, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ControllerFile {
-    /// The kind.
-    pub kind: Option<String>,
-    /// dynamic: 4 poles.
-    pub position_poles: Option<Vec<PoleFile>>,
-    /// dynamic, quasi-static: 2 poles.
-    pub delta_poles: Option<Vec<PoleFile>>,
-    /// quasi-static: 2 poles.
-    pub along_poles: Option<Vec<PoleFile>>,
-    /// quasi-static: 4 poles.
-    pub lateral_poles: Option<Vec<PoleFile>>,
-    /// lee, euler: 2 poles of the translational loop.
-    pub translation_poles: Option<Vec<PoleFile>>,
-    /// lee, euler: 2 poles of the attitude loop.
-    pub attitude_poles: Option<Vec<PoleFile>>,
-}
-
 /// `[simulation]`.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -294,60 +274,9 @@ pub enum DragFile {
     PerAxis(Vec<f64>),
 }
 
-/// A pole as written: a number (real pole) or `{ re = .., im = .. }` (conjugate pair).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum PoleFile {
-    /// A real pole, rad/s.
-    Real(f64),
-    /// The pair re ± i·im, rad/s.
-    Pair {
-        /// Real part.
-        re: f64,
-        /// Imaginary part.
-        im: f64,
-    },
-}
-
 /// Numbers as f64 from TOML integers or floats.
 fn number_from_i64<E: de::Error>(v: i64) -> Result<f64, E> {
     Ok(v as f64)
-}
-
-impl<'de> Deserialize<'de> for PoleFile {
-    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct PoleVisitor;
-        impl<'de> Visitor<'de> for PoleVisitor {
-            type Value = PoleFile;
-            fn expecting(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-                f.write_str("a number (a real pole) or { re = .., im = .. } (a conjugate pair)")
-            }
-            fn visit_f64<E: de::Error>(self, v: f64) -> Result<PoleFile, E> {
-                Ok(PoleFile::Real(v))
-            }
-            fn visit_i64<E: de::Error>(self, v: i64) -> Result<PoleFile, E> {
-                number_from_i64(v).map(PoleFile::Real)
-            }
-            fn visit_u64<E: de::Error>(self, v: u64) -> Result<PoleFile, E> {
-                Ok(PoleFile::Real(v as f64))
-            }
-            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<PoleFile, A::Error> {
-                let (mut re, mut im) = (None, None);
-                while let Some(key) = map.next_key::<String>()? {
-                    match key.as_str() {
-                        "re" => re = Some(map.next_value::<f64>()?),
-                        "im" => im = Some(map.next_value::<f64>()?),
-                        other => return Err(de::Error::unknown_field(other, &["re", "im"])),
-                    }
-                }
-                match (re, im) {
-                    (Some(re), Some(im)) => Ok(PoleFile::Pair { re, im }),
-                    (None, _) => Err(de::Error::missing_field("re")),
-                    (_, None) => Err(de::Error::missing_field("im")),
-                }
-            }
-        }
-        deserializer.deserialize_any(PoleVisitor)
-    }
 }
 
 impl<'de> Deserialize<'de> for NumberOrRow {

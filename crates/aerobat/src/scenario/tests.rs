@@ -34,7 +34,7 @@ fn paper_scenario_matches_the_paper() {
     assert_eq!(s.initial_error.position, Vector3::new(1.0, 0.5, 0.0));
     assert!((s.initial_error.delta - 0.99 * std::f64::consts::PI).abs() < 1e-15);
     assert_eq!(s.controller.kind, ControllerKind::Dynamic);
-    assert_eq!(s.controller.position_poles, vec![PoleSpec::Real(-1.5); 4]);
+    assert_eq!(s.controller.position_poles, vec![Pole::Real(-1.5); 4]);
     assert_eq!(s.heading, HeadingSpec::Velocity);
     assert_eq!(s.duration, Some(15.0));
 }
@@ -43,15 +43,12 @@ fn paper_scenario_matches_the_paper() {
 fn defaults_are_the_reference_vehicle_and_default_poles() {
     let s = Scenario::from_toml_str(HOVER).expect("minimal file");
     assert_eq!(s.vehicle, aerobat_plant::VehicleSpec::reference());
-    assert_eq!(s.controller.delta_poles, vec![PoleSpec::Real(-1.5); 2]);
+    assert_eq!(s.controller.delta_poles, vec![Pole::Real(-1.5); 2]);
     // The baselines' defaults are the control crate's: −1.5 (translation), −15 (attitude).
-    assert_eq!(
-        s.controller.translation_poles,
-        vec![PoleSpec::Real(-1.5); 2]
-    );
+    assert_eq!(s.controller.translation_poles, vec![Pole::Real(-1.5); 2]);
     assert_eq!(
         s.controller.attitude_poles,
-        vec![PoleSpec::Real(aerobat_control::DEFAULT_ATTITUDE_POLE); 2]
+        vec![Pole::Real(aerobat_control::DEFAULT_ATTITUDE_POLE); 2]
     );
     assert_eq!(s.simulation.control_period, None);
     assert_eq!(s.name, "scenario");
@@ -73,9 +70,9 @@ fn conjugate_pairs_and_matrix_inertia_parse() {
     assert_eq!(
         s.controller.position_poles,
         vec![
-            PoleSpec::Pair { re: -1.0, im: 0.5 },
-            PoleSpec::Real(-2.0),
-            PoleSpec::Real(-3.0)
+            Pole::ConjugatePair { re: -1.0, im: 0.5 },
+            Pole::Real(-2.0),
+            Pole::Real(-3.0)
         ]
     );
     assert_eq!(s.vehicle.inertia[(2, 2)], 0.009);

@@ -6,10 +6,12 @@ use aerobat_core::{RigidBodyParams, STANDARD_GRAVITY, standard_gravity};
 use aerobat_plant::{Layout, PlantError, QuadrotorParams, SaturationPolicy, VehicleSpec};
 use nalgebra::{Matrix3, Vector3};
 
-use super::raw::{self, DragFile, InertiaFile, NumberOrRow, PoleFile, Vec3};
+use aerobat_control::{ControlDesignError, ControllerConfig, ControllerConfigError, Pole};
+
+use super::raw::{self, DragFile, InertiaFile, NumberOrRow, Vec3};
 use super::{
-    CampaignSpec, ControllerKind, ControllerSpec, HeadingSpec, InitialError, ModelSpec, NoiseSpec,
-    PoleSpec, Scenario, ScenarioError, Shape, SimulationSpec, Timing, TrajectorySpec, WindSpec,
+    CampaignSpec, HeadingSpec, InitialError, ModelSpec, NoiseSpec, Scenario, ScenarioError, Shape,
+    SimulationSpec, Timing, TrajectorySpec, WindSpec,
 };
 
 /// The name of a scenario that does not set one.
@@ -658,75 +660,38 @@ fn initial_error(e: raw::InitialErrorFile) -> Result<InitialError> {
     })
 }
 
-/// A pole list of `order` poles, `order` × `default` (rad/s) when absent.
-fn poles(
-    path: &str,
-    file: Option<Vec<PoleFile>>,
-    order: usize,
-    default: f64,
-) -> Result<Vec<PoleSpec>> {
-    let Some(file) = file else {
-        return Ok(vec![PoleSpec::Real(default); order]);
+/// Maps a controller design error to the key path of the pole (or pole list) it names.
+pub(crate) fn controller_error(
+    config: &ControllerConfig,
+    err: &ControllerConfigError,
+) -> ScenarioError {
+    let list = format!("controller.{}", err.key);
+    let poles: &[Pole] = match err.key {
+        "position_poles" => &config.position_poles,
+        "delta_poles" => &config.delta_poles,
+        "along_poles" => &config.along_poles,
+        "lateral_poles" => &config.lateral_poles,
+        "translation_poles" => &config.translation_poles,
+        "attitude_poles" => &config.attitude_poles,
+        _ => &[],
     };
-    let mut out = Vec::with_capacity(file.len());
-    for (i, pole) in file.iter().enumerate() {
-        let here = format!("{path}[{i}]");
-        let (spec, re) = match *pole {
-            PoleFile::Real(re) => (PoleSpec::Real(finite(&here, re)?), re),
-            PoleFile::Pair { re, im } => {
-                finite(&format!("{here}.re"), re)?;
-                finite(&format!("{here}.im"), im)?;
-                (PoleSpec::Pair { re, im }, re)
+    let path = match err.source {
+        ControlDesignError::UnstablePole { index, .. } => format!("{list}[{index}]"),
+        ControlDesignError::NonFinitePole { index, re, .. } => {
+            match (poles.get(index), re.is_finite()) {
+                (Some(Pole::ConjugatePair { .. }), true) => format!("{list}[{index}].im"),
+                (Some(Pole::ConjugatePair { .. }), false) => format!("{list}[{index}].re"),
+                _ => format!("{list}[{index}]"),
             }
-        };
-        if !(re < 0.0) {
-            return invalid(
-                &here,
-                format!(
-                    "a pole must have a negative real part (stable error dynamics), got {re} rad/s"
-                ),
-            );
         }
-        out.push(spec);
-    }
-    let got: usize = out.iter().map(PoleSpec::order).sum();
-    if got != order {
-        return invalid(
-            path,
-            format!("needs {order} poles (a {{ re, im }} pair counts as two), got {got}"),
-        );
-    }
-    Ok(out)
-}
-
-/// The default pole of every error dynamics, rad/s (the control crate's default).
-fn aerobat_control_default_pole() -> f64 {
-    -1.5
-}
-
-fn controller(c: raw::ControllerFile) -> Result<ControllerSpec> {
-    let p = "controller";
-    let kind = match c.kind.as_deref() {
-        None => ControllerKind::Dynamic,
-        Some(k) => k
-            .parse::<ControllerKind>()
-            .map_err(|reason| ScenarioError::invalid(join(p, "kind"), reason))?,
+        _ => list,
     };
-    let slow = aerobat_control_default_pole();
-    Ok(ControllerSpec {
-        kind,
-        position_poles: poles(&join(p, "position_poles"), c.position_poles, 4, slow)?,
-        delta_poles: poles(&join(p, "delta_poles"), c.delta_poles, 2, slow)?,
-        along_poles: poles(&join(p, "along_poles"), c.along_poles, 2, slow)?,
-        lateral_poles: poles(&join(p, "lateral_poles"), c.lateral_poles, 4, slow)?,
-        translation_poles: poles(&join(p, "translation_poles"), c.translation_poles, 2, slow)?,
-        attitude_poles: poles(
-            &join(p, "attitude_poles"),
-            c.attitude_poles,
-            2,
-            aerobat_control::DEFAULT_ATTITUDE_POLE,
-        )?,
-    })
+    ScenarioError::invalid(path, err.source.to_string())
+}
+
+fn controller(c: ControllerConfig) -> Result<ControllerConfig> {
+    c.validate().map_err(|e| controller_error(&c, &e))?;
+    Ok(c)
 }
 
 fn simulation(s: raw::SimulationFile) -> Result<SimulationSpec> {
