@@ -12,6 +12,7 @@ use aerobat_core::{Controller, RigidBodyParams};
 
 use crate::baselines::{
     DEFAULT_ATTITUDE_POLE, EulerCascade, EulerGains, InertialQuasiStatic, LeeController, LeeGains,
+    MellingerController, MellingerGains,
 };
 use crate::dynamic::DynamicFeedback;
 use crate::error::ControlDesignError;
@@ -124,6 +125,9 @@ laws! {
     Inertial(InertialQuasiStatic) = "inertial", "inertial-frame quasi-static feedback (baseline)";
     /// The Euler-angle cascade (baseline).
     Euler(EulerCascade) = "euler", "Euler-angle cascade (baseline)";
+    /// Mellinger & Kumar's controller as the Crazyflie flies it (baseline).
+    Mellinger(MellingerController) = "mellinger",
+        "Mellinger & Kumar with integral terms, as the Crazyflie flies it (baseline)";
 }
 
 impl ControllerKind {
@@ -313,6 +317,14 @@ impl ControllerConfig {
                 Law::Euler(EulerCascade::new(
                     model,
                     EulerGains::from_poles(&self.translation_poles, &self.attitude_poles)
+                        .map_err(at("translation_poles"))?,
+                )),
+                self.cascade_poles(),
+            ),
+            ControllerKind::Mellinger => (
+                Law::Mellinger(MellingerController::new(
+                    model,
+                    MellingerGains::from_poles(&self.translation_poles, &self.attitude_poles)
                         .map_err(at("translation_poles"))?,
                 )),
                 self.cascade_poles(),

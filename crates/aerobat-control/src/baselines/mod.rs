@@ -26,10 +26,15 @@
 mod euler;
 mod inertial;
 mod lee;
+mod mellinger;
 
 pub use euler::{EulerCascade, EulerFeedforward, EulerGains};
 pub use inertial::{DEFAULT_HORIZONTAL_THRESHOLD, InertialQuasiStatic};
 pub use lee::{LeeAttitude, LeeController, LeeDesired, LeeGains};
+pub use mellinger::{
+    MellingerController, MellingerGains, MellingerIntegral, MellingerState,
+    mellinger_attitude_error,
+};
 
 use aerobat_core::{FiniteCheck, ReferenceSample, RigidBodyState};
 use aerobat_so3::TiltTwist;
