@@ -11,8 +11,8 @@
 use aerobat_core::{Controller, RigidBodyParams};
 
 use crate::baselines::{
-    DEFAULT_ATTITUDE_POLE, EulerCascade, EulerGains, InertialQuasiStatic, LeeController, LeeGains,
-    MellingerController, MellingerGains,
+    BrescianiniController, BrescianiniGains, DEFAULT_ATTITUDE_POLE, EulerCascade, EulerGains,
+    InertialQuasiStatic, LeeController, LeeGains, MellingerController, MellingerGains,
 };
 use crate::dynamic::DynamicFeedback;
 use crate::error::ControlDesignError;
@@ -128,6 +128,9 @@ laws! {
     /// Mellinger & Kumar's controller as the Crazyflie flies it (baseline).
     Mellinger(MellingerController) = "mellinger",
         "Mellinger & Kumar with integral terms, as the Crazyflie flies it (baseline)";
+    /// Brescianini & D'Andrea's tilt-prioritized attitude control (baseline).
+    Brescianini(BrescianiniController) = "brescianini",
+        "Brescianini & D'Andrea tilt-prioritized attitude control on a geometric position loop (baseline)";
 }
 
 impl ControllerKind {
@@ -325,6 +328,14 @@ impl ControllerConfig {
                 Law::Mellinger(MellingerController::new(
                     model,
                     MellingerGains::from_poles(&self.translation_poles, &self.attitude_poles)
+                        .map_err(at("translation_poles"))?,
+                )),
+                self.cascade_poles(),
+            ),
+            ControllerKind::Brescianini => (
+                Law::Brescianini(BrescianiniController::new(
+                    model,
+                    BrescianiniGains::from_poles(&self.translation_poles, &self.attitude_poles)
                         .map_err(at("translation_poles"))?,
                 )),
                 self.cascade_poles(),

@@ -26,11 +26,11 @@ mod quasi_static;
 mod thresholds;
 
 pub use baselines::{
-    BaselineThresholds, DEFAULT_ATTITUDE_POLE, DEFAULT_GIMBAL_LOCK_THRESHOLD,
-    DEFAULT_HEADING_THRESHOLD, DEFAULT_HORIZONTAL_THRESHOLD, EulerCascade, EulerFeedforward,
-    EulerGains, InertialQuasiStatic, LeeAttitude, LeeController, LeeDesired, LeeGains,
-    MellingerController, MellingerGains, MellingerIntegral, MellingerState,
-    mellinger_attitude_error,
+    BaselineThresholds, BrescianiniController, BrescianiniGains, DEFAULT_ATTITUDE_POLE,
+    DEFAULT_GIMBAL_LOCK_THRESHOLD, DEFAULT_HEADING_THRESHOLD, DEFAULT_HORIZONTAL_THRESHOLD,
+    EulerCascade, EulerFeedforward, EulerGains, InertialQuasiStatic, LeeAttitude, LeeController,
+    LeeDesired, LeeGains, MellingerController, MellingerGains, MellingerIntegral, MellingerState,
+    mellinger_attitude_error, tilt_prioritized_split,
 };
 pub use dynamic::{DynamicFeedback, InitialThrust};
 pub use error::ControlDesignError;

@@ -23,11 +23,13 @@
 //! cos(pitch) reaches their 1e-2 thresholds (0.5763 s); the zero-feedforward cascade lags and
 //! locks at 0.6015 s; Lee's controller and the moving-frame feedbacks fly the loop.
 
+mod brescianini;
 mod euler;
 mod inertial;
 mod lee;
 mod mellinger;
 
+pub use brescianini::{BrescianiniController, BrescianiniGains, tilt_prioritized_split};
 pub use euler::{EulerCascade, EulerFeedforward, EulerGains};
 pub use inertial::{DEFAULT_HORIZONTAL_THRESHOLD, InertialQuasiStatic};
 pub use lee::{LeeAttitude, LeeController, LeeDesired, LeeGains};
