@@ -63,10 +63,9 @@ enum Command {
     Compare {
         /// A built-in scenario name or a path to a .toml file.
         scenario: String,
-        /// Comma-separated controller kinds.
-        #[arg(long, value_name = "A,B,...", value_delimiter = ',', value_parser = parse_kind,
-              default_value = "dynamic,quasi-static,lee,inertial,euler")]
-        controllers: Vec<ControllerKind>,
+        /// Comma-separated controller kinds (default: every kind `aerobat list` shows).
+        #[arg(long, value_name = "A,B,...", value_delimiter = ',', value_parser = parse_kind)]
+        controllers: Option<Vec<ControllerKind>>,
         #[command(flatten)]
         run: RunArgs,
     },
@@ -174,7 +173,8 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 dt: run.dt,
                 duration: run.duration,
             };
-            let c = commands::compare(s, &controllers, overrides, run.out.as_deref())
+            let kinds = controllers.unwrap_or_else(|| ControllerKind::ALL.to_vec());
+            let c = commands::compare(s, &kinds, overrides, run.out.as_deref())
                 .map_err(|e| anyhow::anyhow!("{scenario}: {e}"))?;
             print!("{}", aerobat::output::compare_text(&c.rows));
             println!(
