@@ -11,30 +11,32 @@ use crate::PlanError;
 use crate::flat::FlatReference;
 use crate::trajectory::PositionTrajectory;
 
-/// Rotor force limits and the allocation [f, τˣ, τʸ, τᶻ] = A·[F₁, …, F₄].
+/// The rotor envelope a feasibility scan checks a reference against: the allocation
+/// [f, τˣ, τʸ, τᶻ] = A·[F₁, …, F₄] and the force limits of each rotor (the plant's
+/// `RotorLimits` is the limits alone).
 ///
 /// # Example
 /// ```
 /// use aerobat_core::Wrench;
-/// use aerobat_flat::RotorLimits;
+/// use aerobat_flat::RotorEnvelope;
 /// use approx::assert_relative_eq;
 /// use nalgebra::{Matrix4, Vector3};
 /// let (a, b) = (0.2, 0.01);
 /// let alloc = Matrix4::new(1.0, 1.0, 1.0, 1.0, a, -a, 0.0, 0.0, 0.0, 0.0, a, -a, b, b, -b, -b);
-/// let limits = RotorLimits::new(alloc, 0.0, 10.0)?;
+/// let limits = RotorEnvelope::new(alloc, 0.0, 10.0)?;
 /// let f = limits.forces(&Wrench::new(8.0, Vector3::zeros()));
 /// assert_relative_eq!(f.sum(), 8.0, epsilon = 1e-12);
 /// # Ok::<(), aerobat_flat::PlanError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RotorLimits {
+pub struct RotorEnvelope {
     allocation: Matrix4<f64>,
     allocation_inverse: Matrix4<f64>,
     min_force: f64,
     max_force: f64,
 }
 
-impl RotorLimits {
+impl RotorEnvelope {
     /// Validates the allocation (finite, invertible) and the limits (finite, min < max), N.
     pub fn new(
         allocation: Matrix4<f64>,
@@ -227,7 +229,7 @@ pub fn scan<T: PositionTrajectory>(
     t_end: f64,
     dt: f64,
     params: &RigidBodyParams,
-    rotors: Option<&RotorLimits>,
+    rotors: Option<&RotorEnvelope>,
 ) -> Result<FeasibilityReport, PlanError> {
     if !(t_start.is_finite() && t_end.is_finite() && t_end >= t_start) {
         return Err(PlanError::InvalidInterval {

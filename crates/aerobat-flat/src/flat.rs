@@ -21,14 +21,14 @@ pub const DEFAULT_HEADING_MARGIN: f64 = 1e-6;
 /// reference is defined but its derivatives grow like 1/marginᵏ — the feasibility scan reports
 /// the margins so a planner can stay away.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Thresholds {
+pub struct FlatnessThresholds {
     /// Smallest accepted ‖r̈_R − g‖, m/s².
     pub free_fall_margin: f64,
     /// Smallest accepted heading margin ‖ē_z × c‖.
     pub heading_margin: f64,
 }
 
-impl Default for Thresholds {
+impl Default for FlatnessThresholds {
     fn default() -> Self {
         Self {
             free_fall_margin: DEFAULT_FREE_FALL_MARGIN,
@@ -76,7 +76,7 @@ pub struct FlatReference<T> {
     gravity_world: Vector3<f64>,
     heading: Heading,
     state: HeadingState,
-    thresholds: Thresholds,
+    thresholds: FlatnessThresholds,
 }
 
 /// A sample buffer for [`FlatReference::fill`], which overwrites every field (cheap: no
@@ -116,15 +116,20 @@ pub(crate) fn thrust_axis<const N: usize>(
 }
 
 impl<T: PositionTrajectory> FlatReference<T> {
-    /// A flat reference with the default [`Thresholds`]. Fails for invalid parameters and, for
-    /// the minimal-rotation heading, where the heading cannot be integrated (free fall in the
-    /// span, initial direction parallel to ē_z).
+    /// A flat reference with the default [`FlatnessThresholds`]. Fails for invalid parameters
+    /// and, for the minimal-rotation heading, where the heading cannot be integrated (free fall
+    /// in the span, initial direction parallel to ē_z).
     pub fn new(
         trajectory: T,
         heading: Heading,
         gravity_world: Vector3<f64>,
     ) -> Result<Self, PlanError> {
-        Self::with_thresholds(trajectory, heading, gravity_world, Thresholds::default())
+        Self::with_thresholds(
+            trajectory,
+            heading,
+            gravity_world,
+            FlatnessThresholds::default(),
+        )
     }
 
     /// A flat reference with explicit thresholds.
@@ -132,9 +137,9 @@ impl<T: PositionTrajectory> FlatReference<T> {
     /// # Example
     /// ```
     /// use aerobat_core::standard_gravity;
-    /// use aerobat_flat::{FlatReference, Heading, Hover, Thresholds};
+    /// use aerobat_flat::{FlatReference, Heading, Hover, FlatnessThresholds};
     /// use nalgebra::Vector3;
-    /// let t = Thresholds { free_fall_margin: 0.1, heading_margin: 1e-3 };
+    /// let t = FlatnessThresholds { free_fall_margin: 0.1, heading_margin: 1e-3 };
     /// let fixed = Heading::Fixed { direction_world: Vector3::x() };
     /// let r = FlatReference::with_thresholds(Hover::new(Vector3::zeros()), fixed, standard_gravity(), t)?;
     /// assert_eq!(r.thresholds().free_fall_margin, 0.1);
@@ -144,7 +149,7 @@ impl<T: PositionTrajectory> FlatReference<T> {
         trajectory: T,
         heading: Heading,
         gravity_world: Vector3<f64>,
-        thresholds: Thresholds,
+        thresholds: FlatnessThresholds,
     ) -> Result<Self, PlanError> {
         check_finite_vector(&gravity_world, "gravity")?;
         check_positive(thresholds.free_fall_margin, "free-fall threshold")?;
@@ -203,7 +208,7 @@ impl<T: PositionTrajectory> FlatReference<T> {
 
     /// The thresholds.
     #[must_use]
-    pub fn thresholds(&self) -> &Thresholds {
+    pub fn thresholds(&self) -> &FlatnessThresholds {
         &self.thresholds
     }
 

@@ -70,9 +70,11 @@ mod primitives;
 mod time_scaling;
 mod trajectory;
 
-pub use feasibility::{Extremum, FeasibilityReport, RotorExtremum, RotorLimits, RotorReport, scan};
+pub use feasibility::{
+    Extremum, FeasibilityReport, RotorEnvelope, RotorExtremum, RotorReport, scan,
+};
 pub use flat::{
-    DEFAULT_FREE_FALL_MARGIN, DEFAULT_HEADING_MARGIN, FlatReference, FlatSample, Thresholds,
+    DEFAULT_FREE_FALL_MARGIN, DEFAULT_HEADING_MARGIN, FlatReference, FlatSample, FlatnessThresholds,
 };
 pub use heading::Heading;
 pub use min_snap::{MinSnap, SolveDiagnostics, TimeAllocation, Waypoint};

@@ -963,7 +963,7 @@ fn rotor_forces_reproduce_the_nominal_wrench_and_report_violations() {
     let alloc = Matrix4::new(
         1.0, 1.0, 1.0, 1.0, a, -a, 0.0, 0.0, 0.0, 0.0, a, -a, b, b, -b, -b,
     );
-    let limits = RotorLimits::new(alloc, 0.0, 5.0).expect("valid");
+    let limits = RotorEnvelope::new(alloc, 0.0, 5.0).expect("valid");
     let p = params();
     let hover = FlatReference::new(
         Hover::new(Vector3::zeros()),
@@ -1006,11 +1006,11 @@ fn rotor_forces_reproduce_the_nominal_wrench_and_report_violations() {
     assert!(v.force > 5.0);
     assert!(!report.is_feasible());
     assert!(matches!(
-        RotorLimits::new(Matrix4::zeros(), 0.0, 1.0),
+        RotorEnvelope::new(Matrix4::zeros(), 0.0, 1.0),
         Err(PlanError::SingularAllocation)
     ));
     assert!(matches!(
-        RotorLimits::new(alloc, 2.0, 1.0),
+        RotorEnvelope::new(alloc, 2.0, 1.0),
         Err(PlanError::InvalidInterval { .. })
     ));
     let _ = Wrench::thrust_only(1.0);
