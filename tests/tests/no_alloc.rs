@@ -1,7 +1,7 @@
 //! The hot paths allocate nothing: with a counting global allocator installed in this test
 //! binary, a controller evaluation (the moving-frame laws, regular and singular; the Lee,
-//! inertial and Euler baselines), a plant derivative (Σ, with drag in wind and turbulence, with
-//! motor lag and saturating rotors, with an external-wrench hook), a reference sample (every
+//! inertial, Euler, Mellinger and Brescianini baselines), a plant derivative (Σ, with drag in
+//! wind and turbulence, with motor lag and saturating rotors, with an external-wrench hook), a reference sample (every
 //! primitive, minimum-snap, every heading strategy), an RK4 step of the plant and a
 //! continuous-time closed-loop RK4 step make zero heap allocations; and a whole simulation
 //! allocates the same small number of times (its set-up) whether it runs 1 s or 5 s, so no step
@@ -20,8 +20,9 @@ use std::cell::Cell;
 use std::convert::Infallible;
 
 use aerobat_control::{
-    DynamicFeedback, DynamicGains, EulerCascade, EulerGains, InertialQuasiStatic, LeeController,
-    LeeGains, QuasiStaticFeedback, QuasiStaticGains,
+    BrescianiniController, BrescianiniGains, DynamicFeedback, DynamicGains, EulerCascade,
+    EulerGains, InertialQuasiStatic, LeeController, LeeGains, MellingerController, MellingerGains,
+    MellingerState, QuasiStaticFeedback, QuasiStaticGains,
 };
 use aerobat_core::{
     Controller, Plant, Reference, ReferenceSample, RigidBodyState, Wrench, standard_gravity,
@@ -156,6 +157,13 @@ fn controller_evaluation_does_not_allocate() {
     });
     assert!(euler.evaluate(0.7, &x, &(), &r).is_ok());
     assert_no_allocation("Euler cascade", || euler.evaluate(0.7, &x, &(), &r));
+    let mellinger = MellingerController::new(params(), MellingerGains::default());
+    let integrals = MellingerState::from_element(0.1);
+    assert!(mellinger.evaluate(0.7, &x, &integrals, &r).is_ok());
+    assert_no_allocation("Mellinger", || mellinger.evaluate(0.7, &x, &integrals, &r));
+    let brescianini = BrescianiniController::new(params(), BrescianiniGains::default());
+    assert!(brescianini.evaluate(0.7, &x, &(), &r).is_ok());
+    assert_no_allocation("Brescianini", || brescianini.evaluate(0.7, &x, &(), &r));
     // The error paths too: free fall (ξ₁ = 0), thrust axis antipodal (dynamic) and orthogonal
     // (quasi-static) to the reference.
     let free_fall = Vector2::zeros();
