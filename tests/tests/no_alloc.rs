@@ -1,11 +1,10 @@
-//! The hot paths allocate nothing: with a counting global allocator installed in this test
-//! binary, a controller evaluation (the moving-frame laws, regular and singular; the Lee,
-//! inertial, Euler, Mellinger and Brescianini baselines), a plant derivative (Σ, with drag in
-//! wind and turbulence, with motor lag and saturating rotors, with an external-wrench hook), a reference sample (every
-//! primitive, minimum-snap, every heading strategy), an RK4 step of the plant and a
-//! continuous-time closed-loop RK4 step make zero heap allocations; and a whole simulation
-//! allocates the same small number of times (its set-up) whether it runs 1 s or 5 s, so no step
-//! allocates.
+//! The hot paths allocate nothing: with a counting global allocator installed in this test binary,
+//! a controller evaluation (the moving-frame laws, regular and singular; the Lee, inertial, Euler,
+//! Mellinger and Brescianini baselines), a plant derivative (Σ, with drag in wind and turbulence,
+//! with motor lag and saturating rotors, with an external-wrench hook), a reference sample (every
+//! primitive, minimum-snap, every heading strategy), an RK4 step of the plant and a continuous-time
+//! closed-loop RK4 step make zero heap allocations; and a whole simulation allocates the same small
+//! number of times (its set-up) whether it runs 1 s or 5 s, so no step allocates.
 //!
 //! The counter is per thread (the test harness runs tests in parallel and allocates on its own
 //! threads), armed only around the measured closure, after one warm-up call.
