@@ -5,8 +5,8 @@
 //!
 //! The simulator is generic over plant and controller types. The run-time choices reach it in
 //! two steps, N + M instead of N × M: [`Law::visit`] (the control crate's one match over laws)
-//! calls `Flight::visit`, generic over the law, which chooses the plant variant (instantaneous
-//! or lagged rotors) in one match. A new law adds nothing here.
+//! calls `Flight::visit`, generic over the law, which chooses the plant variant (lagged rotors,
+//! the general quadrotor, or the ideal Σ) in one match. A new law adds nothing here.
 //!
 //! Initial state at t₀ (the trajectory's start): r(0) = r_R + d(0), v(0) = ṙ_R + ḋ(0),
 //! R(0) = R_R·D₀ with D₀ = Rot(u, α₀)·Rz(δ₀) (tilt α₀ about the horizontal reference axis u,
@@ -536,7 +536,9 @@ struct Flight<'a, S: TraceSink + ?Sized> {
 impl<S: TraceSink + ?Sized> LawVisitor for Flight<'_, S> {
     type Output = RunReport;
 
-    /// The one choice of plant variant.
+    /// The one choice of plant variant: lagged rotors, or instantaneous ones — as the
+    /// branch-free [`IdealQuadrotor`](aerobat_plant::IdealQuadrotor) when the plant is the
+    /// paper's Σ (the same numbers, without the branches for the extras).
     fn visit<C: Controller + Copy + core::fmt::Debug>(self, controller: C) -> RunReport {
         let Flight {
             prepared,
@@ -545,8 +547,11 @@ impl<S: TraceSink + ?Sized> LawVisitor for Flight<'_, S> {
             sink,
         } = self;
         match prepared.motor_lag {
-            None => simulate(prepared, plant, controller, x0, sink),
             Some(lag) => simulate(prepared, plant.with_motor_lag(lag), controller, x0, sink),
+            None => match plant.ideal() {
+                Some(sigma) => simulate(prepared, sigma, controller, x0, sink),
+                None => simulate(prepared, plant, controller, x0, sink),
+            },
         }
     }
 }
