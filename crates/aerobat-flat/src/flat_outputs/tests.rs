@@ -94,7 +94,10 @@ fn a_constant_yaw_is_the_fixed_heading_of_a_planned_trajectory() {
                         [psi, 0.0, 0.0],
                     ),
                 };
-                let planned = reference.sample_to_order(t, order).expect("planned sample");
+                let mut planned = ReferenceSample::zeroed();
+                reference
+                    .sample_into(t, order, &mut planned)
+                    .expect("planned sample");
                 let direct = outputs.to_sample(&g).expect("direct sample");
                 assert_same(&planned, &direct, 1e-12);
                 cases += 1;
