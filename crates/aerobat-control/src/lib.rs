@@ -53,13 +53,16 @@ mod dynamic;
 mod error;
 mod gains;
 mod inversion;
+mod law;
 mod quasi_static;
 mod thresholds;
 
 pub use baselines::{
-    BaselineThresholds, DEFAULT_ATTITUDE_POLE, DEFAULT_GIMBAL_LOCK_THRESHOLD,
-    DEFAULT_HEADING_THRESHOLD, DEFAULT_HORIZONTAL_THRESHOLD, EulerCascade, EulerFeedforward,
-    EulerGains, InertialQuasiStatic, LeeAttitude, LeeController, LeeDesired, LeeGains,
+    BaselineThresholds, BrescianiniController, BrescianiniGains, DEFAULT_ATTITUDE_POLE,
+    DEFAULT_GIMBAL_LOCK_THRESHOLD, DEFAULT_HEADING_THRESHOLD, DEFAULT_HORIZONTAL_THRESHOLD,
+    EulerCascade, EulerFeedforward, EulerGains, InertialQuasiStatic, LeeAttitude, LeeController,
+    LeeDesired, LeeGains, MellingerController, MellingerGains, MellingerIntegral, MellingerState,
+    mellinger_attitude_error, tilt_prioritized_split,
 };
 pub use dynamic::{DynamicFeedback, InitialThrust};
 pub use error::ControlDesignError;
@@ -67,6 +70,7 @@ pub use gains::{
     DEFAULT_POLE, DynamicGains, Pole, QuasiStaticGains, ScalarGains, characteristic_polynomial,
 };
 pub use inversion::{AttitudeError, Inversion, invert, torque_for};
+pub use law::{BuiltLaw, ControllerConfig, ControllerConfigError, ControllerKind, Law, LawVisitor};
 pub use quasi_static::QuasiStaticFeedback;
 pub use thresholds::{
     DEFAULT_ANTIPODAL_THRESHOLD, DEFAULT_FREE_FALL_THRESHOLD, DEFAULT_ORTHOGONAL_THRESHOLD,

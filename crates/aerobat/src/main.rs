@@ -85,10 +85,9 @@ enum Command {
     Compare {
         /// A built-in scenario name or a path to a .toml file.
         scenario: String,
-        /// Comma-separated controller kinds.
-        #[arg(long, value_name = "A,B,...", value_delimiter = ',', value_parser = parse_kind,
-              default_value = "dynamic,quasi-static,lee,inertial,euler")]
-        controllers: Vec<ControllerKind>,
+        /// Comma-separated controller kinds (default: every kind `aerobat list` shows).
+        #[arg(long, value_name = "A,B,...", value_delimiter = ',', value_parser = parse_kind)]
+        controllers: Option<Vec<ControllerKind>>,
         /// Also write replay.html, one vehicle per controller animated in 3-D.
         #[arg(long)]
         replay: bool,
@@ -289,7 +288,8 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 dt: run.dt,
                 duration: run.duration,
             };
-            let c = commands::compare(s, &controllers, overrides, run.out.as_deref(), replay)
+            let kinds = controllers.unwrap_or_else(|| ControllerKind::ALL.to_vec());
+            let c = commands::compare(s, &kinds, overrides, run.out.as_deref(), replay)
                 .map_err(|e| anyhow::anyhow!("{scenario}: {e}"))?;
             emit(&format!(
                 "{}wrote {}/{{compare.csv, compare.md, compare.svg,{} <controller>/…}}\n",
