@@ -19,7 +19,7 @@ pub enum ControlDesignError {
     /// A pole is not in the open left half plane: the error dynamics would not be asymptotically
     /// stable.
     #[error(
-        "{subsystem}: pole {index} has real part {re} >= 0 (the error dynamics would not be asymptotically stable)"
+        "{subsystem}: pole {index} has real part {re} >= 0; a pole must have a negative real part (asymptotically stable error dynamics)"
     )]
     UnstablePole {
         /// The subsystem the poles were meant for (e.g. "position x", "twist", "Lee attitude").

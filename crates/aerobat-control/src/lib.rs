@@ -54,13 +54,16 @@ mod error;
 mod gains;
 mod integral;
 mod inversion;
+mod law;
 mod quasi_static;
 mod thresholds;
 
 pub use baselines::{
-    BaselineThresholds, DEFAULT_ATTITUDE_POLE, DEFAULT_GIMBAL_LOCK_THRESHOLD,
-    DEFAULT_HEADING_THRESHOLD, DEFAULT_HORIZONTAL_THRESHOLD, EulerCascade, EulerFeedforward,
-    EulerGains, InertialQuasiStatic, IntegralLee, LeeAttitude, LeeController, LeeDesired, LeeGains,
+    BaselineThresholds, BrescianiniController, BrescianiniGains, DEFAULT_ATTITUDE_POLE,
+    DEFAULT_GIMBAL_LOCK_THRESHOLD, DEFAULT_HEADING_THRESHOLD, DEFAULT_HORIZONTAL_THRESHOLD,
+    EulerCascade, EulerFeedforward, EulerGains, InertialQuasiStatic, IntegralLee, LeeAttitude,
+    LeeController, LeeDesired, LeeGains, MellingerController, MellingerGains, MellingerIntegral,
+    MellingerState, mellinger_attitude_error, tilt_prioritized_split,
 };
 pub use dynamic::{DynamicFeedback, InitialThrust};
 pub use error::ControlDesignError;
@@ -73,6 +76,7 @@ pub use integral::{
     IntegralState,
 };
 pub use inversion::{AttitudeError, Inversion, invert, torque_for};
+pub use law::{BuiltLaw, ControllerConfig, ControllerConfigError, ControllerKind, Law, LawVisitor};
 pub use quasi_static::QuasiStaticFeedback;
 pub use thresholds::{
     DEFAULT_ANTIPODAL_THRESHOLD, DEFAULT_FREE_FALL_THRESHOLD, DEFAULT_ORTHOGONAL_THRESHOLD,

@@ -138,6 +138,12 @@ pub trait Controller {
     fn integral_report(&self, _z: &Self::State) -> Option<IntegralReport> {
         None
     }
+    /// What [`Diagnostics::singularity_margin`] measures, in one line for people (e.g.
+    /// `"1 + D_zz (0 = body thrust axis antipodal to the reference)"`): each law defines its
+    /// own margin. The default says only that it is the distance to the law's singular set.
+    fn singularity_margin_meaning(&self) -> &'static str {
+        "distance to the law's own singular set"
+    }
     /// Evaluates the law. Must not allocate or panic; never returns NaN.
     fn evaluate(
         &self,
@@ -173,6 +179,9 @@ impl<C: Controller + ?Sized> Controller for &C {
     }
     fn integral_report(&self, z: &Self::State) -> Option<IntegralReport> {
         (**self).integral_report(z)
+    }
+    fn singularity_margin_meaning(&self) -> &'static str {
+        (**self).singularity_margin_meaning()
     }
     fn evaluate(
         &self,

@@ -14,7 +14,7 @@
 use aerobat_core::{FiniteCheck, ReferenceError, ReferenceOrder, ReferenceSample};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
-use crate::flat::{Thresholds, thrust_axis};
+use crate::flat::{FlatnessThresholds, thrust_axis};
 use crate::heading::columns_from_normal;
 use crate::jet::{angular_velocity_from_columns, cos_sin, cross};
 
@@ -84,13 +84,13 @@ impl FlatOutputs {
         }
     }
 
-    /// The reference sample in gravity `gravity_world`, with the default [`Thresholds`] (see
+    /// The reference sample in gravity `gravity_world`, with the default [`FlatnessThresholds`] (see
     /// [`sample_from_flat_outputs`]).
     pub fn to_sample(
         &self,
         gravity_world: &Vector3<f64>,
     ) -> Result<ReferenceSample, ReferenceError> {
-        sample_from_flat_outputs(self, gravity_world, &Thresholds::default())
+        sample_from_flat_outputs(self, gravity_world, &FlatnessThresholds::default())
     }
 }
 
@@ -104,23 +104,23 @@ impl FlatOutputs {
 ///
 /// # Example
 /// ```
-/// use aerobat_flat::{FlatOutputs, Thresholds, nalgebra::Vector3, sample_from_flat_outputs};
+/// use aerobat_flat::{FlatOutputs, FlatnessThresholds, nalgebra::Vector3, sample_from_flat_outputs};
 /// let hover = FlatOutputs::snap(0.0, [Vector3::new(0.0, 0.0, 1.0), Vector3::zeros(),
 ///     Vector3::zeros(), Vector3::zeros(), Vector3::zeros()], [0.0; 3]);
 /// // Free fall: r̈ = g.
 /// let mut falling = hover;
 /// falling.position_derivatives[2] = aerobat_flat::standard_gravity();
 /// let g = aerobat_flat::standard_gravity();
-/// assert!(sample_from_flat_outputs(&hover, &g, &Thresholds::default()).is_ok());
+/// assert!(sample_from_flat_outputs(&hover, &g, &FlatnessThresholds::default()).is_ok());
 /// assert!(matches!(
-///     sample_from_flat_outputs(&falling, &g, &Thresholds::default()),
+///     sample_from_flat_outputs(&falling, &g, &FlatnessThresholds::default()),
 ///     Err(aerobat_flat::ReferenceError::FreeFall { .. })
 /// ));
 /// ```
 pub fn sample_from_flat_outputs(
     outputs: &FlatOutputs,
     gravity_world: &Vector3<f64>,
-    thresholds: &Thresholds,
+    thresholds: &FlatnessThresholds,
 ) -> Result<ReferenceSample, ReferenceError> {
     match outputs.order {
         ReferenceOrder::Snap => sample_jets::<3, 2>(outputs, gravity_world, thresholds),
@@ -133,7 +133,7 @@ pub fn sample_from_flat_outputs(
 fn sample_jets<const N: usize, const M: usize>(
     outputs: &FlatOutputs,
     gravity_world: &Vector3<f64>,
-    thresholds: &Thresholds,
+    thresholds: &FlatnessThresholds,
 ) -> Result<ReferenceSample, ReferenceError> {
     let t = outputs.t;
     let mut position_derivatives = [Vector3::zeros(); 7];

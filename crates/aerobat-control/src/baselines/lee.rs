@@ -389,6 +389,10 @@ impl LeeController {
 impl Controller for LeeController {
     type State = ();
 
+    fn singularity_margin_meaning(&self) -> &'static str {
+        "‖b3d × b1‖ (0 = heading construction undefined)"
+    }
+
     /// r_R⁽⁴⁾ (the force jet) and ω̄_R, ω̄̇_R (the heading jet): [`ReferenceOrder::Snap`].
     fn reference_order(&self) -> ReferenceOrder {
         ReferenceOrder::Snap
@@ -512,6 +516,10 @@ impl IntegralLee {
 
 impl Controller for IntegralLee {
     type State = Vector3<f64>;
+
+    fn singularity_margin_meaning(&self) -> &'static str {
+        self.law.singularity_margin_meaning()
+    }
 
     fn reference_order(&self) -> ReferenceOrder {
         ReferenceOrder::Snap

@@ -221,6 +221,10 @@ impl DynamicTerms for Terms<'_> {
 impl Controller for IntegralDynamicFeedback {
     type State = (Vector2<f64>, IntegralState);
 
+    fn singularity_margin_meaning(&self) -> &'static str {
+        self.law.singularity_margin_meaning()
+    }
+
     /// As the plain law: [`ReferenceOrder::Snap`].
     fn reference_order(&self) -> ReferenceOrder {
         ReferenceOrder::Snap

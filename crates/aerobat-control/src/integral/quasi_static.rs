@@ -213,6 +213,10 @@ impl QuasiStaticTerms for Terms<'_> {
 impl Controller for IntegralQuasiStaticFeedback {
     type State = IntegralState;
 
+    fn singularity_margin_meaning(&self) -> &'static str {
+        self.law.singularity_margin_meaning()
+    }
+
     /// As the plain law: [`ReferenceOrder::Full`].
     fn reference_order(&self) -> ReferenceOrder {
         ReferenceOrder::Full
