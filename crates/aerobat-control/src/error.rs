@@ -54,6 +54,14 @@ pub enum ControlDesignError {
         /// How many poles were given.
         got: usize,
     },
+    /// An option the chosen law does not have.
+    #[error("{what} is not available for the {law} law")]
+    NotAvailable {
+        /// The option.
+        what: &'static str,
+        /// The law's name.
+        law: &'static str,
+    },
     /// A limit of the anti-windup or the estimator is NaN, infinite, or out of its range.
     #[error("{name} must be {requirement}, got {value}")]
     InvalidLimit {

@@ -10,6 +10,7 @@
 
 use aerobat_core::{Controller, RigidBodyParams};
 
+use crate::baselines::IntegralLee;
 use crate::baselines::{
     BrescianiniController, BrescianiniGains, DEFAULT_ATTITUDE_POLE, EulerCascade, EulerGains,
     InertialQuasiStatic, LeeController, LeeGains, MellingerController, MellingerGains,
@@ -17,6 +18,10 @@ use crate::baselines::{
 use crate::dynamic::DynamicFeedback;
 use crate::error::ControlDesignError;
 use crate::gains::{DEFAULT_POLE, DynamicGains, Pole, QuasiStaticGains, ScalarGains};
+use crate::integral::{
+    DEFAULT_ESTIMATOR_POLE, Estimator, EstimatorKind, IntegralDynamicFeedback,
+    IntegralDynamicGains, IntegralGains, IntegralQuasiStaticFeedback, IntegralQuasiStaticGains,
+};
 use crate::quasi_static::QuasiStaticFeedback;
 
 /// A generic function over the concrete law type, called by [`Law::visit`] (the simulator is
@@ -51,7 +56,11 @@ macro_rules! laws {
     ($(
         $(#[doc = $doc:literal])*
         $variant:ident($law:ty) = $name:literal, $description:literal;
-    )+) => {
+    )+
+    @variants {$(
+        $(#[doc = $xdoc:literal])*
+        $xvariant:ident($xlaw:ty) => $xkind:ident;
+    )*}) => {
         /// The control laws of this crate, by the name files and command lines use.
         ///
         /// # Example
@@ -91,6 +100,7 @@ macro_rules! laws {
         #[derive(Debug, Clone, Copy, PartialEq)]
         pub enum Law {
             $($(#[doc = $doc])* $variant($law),)+
+            $($(#[doc = $xdoc])* $xvariant($xlaw),)*
         }
 
         impl Law {
@@ -99,6 +109,7 @@ macro_rules! laws {
             pub fn kind(&self) -> ControllerKind {
                 match self {
                     $(Self::$variant(_) => ControllerKind::$variant,)+
+                    $(Self::$xvariant(_) => ControllerKind::$xkind,)*
                 }
             }
 
@@ -107,6 +118,7 @@ macro_rules! laws {
             pub fn visit<V: LawVisitor>(&self, visitor: V) -> V::Output {
                 match self {
                     $(Self::$variant(law) => visitor.visit(*law),)+
+                    $(Self::$xvariant(law) => visitor.visit(*law),)*
                 }
             }
         }
@@ -131,6 +143,15 @@ laws! {
     /// Brescianini & D'Andrea's tilt-prioritized attitude control (baseline).
     Brescianini(BrescianiniController) = "brescianini",
         "Brescianini & D'Andrea tilt-prioritized attitude control on a geometric position loop (baseline)";
+    @variants {
+        /// The dynamic feedback with integral action and/or the estimator (5 `position_poles`,
+        /// 3 `delta_poles` or an `[controller.estimator]`).
+        IntegralDynamic(IntegralDynamicFeedback) => Dynamic;
+        /// The quasi-static feedback with integral action and/or the estimator.
+        IntegralQuasiStatic(IntegralQuasiStaticFeedback) => QuasiStatic;
+        /// Lee's law with the integral term of Goodarzi, Lee & Lee (3 `translation_poles`).
+        IntegralLee(IntegralLee) => Lee;
+    }
 }
 
 impl ControllerKind {
@@ -160,6 +181,16 @@ impl core::str::FromStr for ControllerKind {
 }
 
 impl Law {
+    /// `true` for the laws with integral and estimator states (their trace has the extra
+    /// columns of `aerobat_sim::trace::INTEGRAL_COLUMNS`).
+    #[must_use]
+    pub fn has_integral_states(&self) -> bool {
+        matches!(
+            self,
+            Self::IntegralDynamic(_) | Self::IntegralQuasiStatic(_) | Self::IntegralLee(_)
+        )
+    }
+
     /// What the law's [`aerobat_core::Diagnostics::singularity_margin`] measures
     /// ([`Controller::singularity_margin_meaning`] of the concrete law).
     ///
@@ -212,18 +243,68 @@ impl Law {
 pub struct ControllerConfig {
     /// The kind to fly.
     pub kind: ControllerKind,
-    /// Dynamic feedback: 4 poles of (19) on each world axis.
+    /// Dynamic feedback: 4 poles of (19) on each world axis, or 5 to add the integral of d.
     pub position_poles: Vec<Pole>,
-    /// Moving-frame and inertial laws: 2 poles of the torsion dynamics (17).
+    /// Moving-frame and inertial laws: 2 poles of the torsion dynamics (17), or 3 (moving-frame
+    /// laws) to add the integral of δ.
     pub delta_poles: Vec<Pole>,
-    /// Quasi-static and inertial laws: 2 poles of (21a) along ē_z.
+    /// Quasi-static and inertial laws: 2 poles of (21a) along ē_z, or 3 (quasi-static) to add
+    /// the integral of d̄ᶻ.
     pub along_poles: Vec<Pole>,
-    /// Quasi-static and inertial laws: 4 poles of (21b) along ē_x, ē_y.
+    /// Quasi-static and inertial laws: 4 poles of (21b) along ē_x, ē_y, or 5 (quasi-static) to
+    /// add the integral of d̄ˣ, d̄ʸ.
     pub lateral_poles: Vec<Pole>,
-    /// Cascade baselines: 2 poles of the translational loop.
+    /// Cascade baselines: 2 poles of the translational loop, or 3 (Lee) to add the integral
+    /// term of Goodarzi, Lee & Lee.
     pub translation_poles: Vec<Pole>,
     /// Cascade baselines: 2 poles of the attitude loop.
     pub attitude_poles: Vec<Pole>,
+    /// The online estimate of the moving-frame laws (`[controller.estimator]`), none by default.
+    pub estimator: Option<EstimatorConfig>,
+}
+
+/// The `[controller.estimator]` table: what to estimate and the two poles of the estimator's
+/// error dynamics (default a double pole at [`DEFAULT_ESTIMATOR_POLE`]).
+///
+/// # Example
+/// ```
+/// use aerobat_control::{ControllerConfig, ControllerKind, EstimatorConfig, EstimatorKind, Pole};
+/// use aerobat_core::RigidBodyParams;
+/// let config = ControllerConfig {
+///     position_poles: vec![Pole::Real(-1.5); 5],
+///     estimator: Some(EstimatorConfig { kind: EstimatorKind::ThrustScale, poles: vec![Pole::Real(-4.0); 2] }),
+///     ..ControllerConfig::default()
+/// };
+/// let model = RigidBodyParams::diagonal(0.8, [0.005, 0.005, 0.009])?;
+/// let built = config.build(ControllerKind::Dynamic, model)?;
+/// assert!(built.law.has_integral_states());
+/// assert_eq!(built.poles.last().unwrap().0, "estimator");
+/// let lee = config.build(ControllerKind::Lee, model).unwrap_err();
+/// assert_eq!(lee.key, "estimator");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct EstimatorConfig {
+    /// `"thrust-scale"`, `"disturbance"` or `"both"`.
+    pub kind: EstimatorKind,
+    /// The two poles of the estimator's error dynamics.
+    #[cfg_attr(feature = "serde", serde(default = "default_estimator_poles"))]
+    pub poles: Vec<Pole>,
+}
+
+fn default_estimator_poles() -> Vec<Pole> {
+    vec![Pole::Real(DEFAULT_ESTIMATOR_POLE); 2]
+}
+
+impl EstimatorConfig {
+    fn estimator(&self) -> Result<Estimator, ControllerConfigError> {
+        Estimator::new(self.kind, &self.poles).map_err(|source| ControllerConfigError {
+            key: "estimator.poles",
+            source,
+        })
+    }
 }
 
 impl Default for ControllerConfig {
@@ -236,6 +317,7 @@ impl Default for ControllerConfig {
             lateral_poles: vec![Pole::Real(DEFAULT_POLE); 4],
             translation_poles: vec![Pole::Real(DEFAULT_POLE); 2],
             attitude_poles: vec![Pole::Real(DEFAULT_ATTITUDE_POLE); 2],
+            estimator: None,
         }
     }
 }
@@ -267,12 +349,15 @@ impl ControllerConfig {
     /// Designs the gains of every pole list (order, finiteness and stability), naming the first
     /// list that fails.
     pub fn validate(&self) -> Result<(), ControllerConfigError> {
-        design::<4>("position_poles", &self.position_poles)?;
-        design::<2>("delta_poles", &self.delta_poles)?;
-        design::<2>("along_poles", &self.along_poles)?;
-        design::<4>("lateral_poles", &self.lateral_poles)?;
-        design::<2>("translation_poles", &self.translation_poles)?;
+        design_integral::<4, 5>("position_poles", &self.position_poles)?;
+        design_integral::<2, 3>("delta_poles", &self.delta_poles)?;
+        design_integral::<2, 3>("along_poles", &self.along_poles)?;
+        design_integral::<4, 5>("lateral_poles", &self.lateral_poles)?;
+        design_integral::<2, 3>("translation_poles", &self.translation_poles)?;
         design::<2>("attitude_poles", &self.attitude_poles)?;
+        if let Some(estimator) = &self.estimator {
+            estimator.estimator()?;
+        }
         Ok(())
     }
 
@@ -287,35 +372,85 @@ impl ControllerConfig {
         // After `validate` the constructors cannot fail; an error is still reported, against
         // the first list the law reads.
         let at = |key: &'static str| move |source| ControllerConfigError { key, source };
+        self.check_options(kind)?;
         let (law, poles) = match kind {
-            ControllerKind::Dynamic => (
-                Law::Dynamic(DynamicFeedback::new(
-                    model,
-                    DynamicGains::from_poles(&self.position_poles, &self.delta_poles)
-                        .map_err(at("position_poles"))?,
-                )),
-                vec![
+            ControllerKind::Dynamic => {
+                let mut poles = vec![
                     ("position", self.position_poles.clone()),
                     ("delta", self.delta_poles.clone()),
-                ],
-            ),
-            ControllerKind::QuasiStatic => (
-                Law::QuasiStatic(QuasiStaticFeedback::new(model, self.quasi_static_gains()?)),
-                self.quasi_static_poles(),
-            ),
+                ];
+                let gains =
+                    IntegralDynamicGains::from_poles(&self.position_poles, &self.delta_poles)
+                        .map_err(at("position_poles"))?;
+                let integral = gains.position()[0].has_integral() || gains.twist().has_integral();
+                let law = match (&self.estimator, integral) {
+                    (None, false) => Law::Dynamic(DynamicFeedback::new(
+                        model,
+                        DynamicGains::from_poles(&self.position_poles, &self.delta_poles)
+                            .map_err(at("position_poles"))?,
+                    )),
+                    (estimator, _) => {
+                        let mut law = IntegralDynamicFeedback::new(model, gains);
+                        if let Some(e) = estimator {
+                            law = law.with_estimator(e.estimator()?);
+                            poles.push(("estimator", e.poles.clone()));
+                        }
+                        Law::IntegralDynamic(law)
+                    }
+                };
+                (law, poles)
+            }
+            ControllerKind::QuasiStatic => {
+                let mut poles = self.quasi_static_poles();
+                let gains = IntegralQuasiStaticGains::from_poles(
+                    &self.along_poles,
+                    &self.lateral_poles,
+                    &self.delta_poles,
+                )
+                .map_err(at("along_poles"))?;
+                let integral = gains.along().has_integral()
+                    || gains.lateral()[0].has_integral()
+                    || gains.twist().has_integral();
+                let law = match (&self.estimator, integral) {
+                    (None, false) => Law::QuasiStatic(QuasiStaticFeedback::new(
+                        model,
+                        self.quasi_static_gains()?,
+                    )),
+                    (estimator, _) => {
+                        let mut law = IntegralQuasiStaticFeedback::new(model, gains);
+                        if let Some(e) = estimator {
+                            law = law.with_estimator(e.estimator()?);
+                            poles.push(("estimator", e.poles.clone()));
+                        }
+                        Law::IntegralQuasiStatic(law)
+                    }
+                };
+                (law, poles)
+            }
             // The inertial-frame law is the quasi-static solve in world coordinates: same poles.
             ControllerKind::Inertial => (
                 Law::Inertial(InertialQuasiStatic::new(model, self.quasi_static_gains()?)),
                 self.quasi_static_poles(),
             ),
-            ControllerKind::Lee => (
-                Law::Lee(LeeController::new(
-                    model,
-                    LeeGains::from_poles(&self.translation_poles, &self.attitude_poles)
-                        .map_err(at("translation_poles"))?,
-                )),
-                self.cascade_poles(),
-            ),
+            ControllerKind::Lee => {
+                let translation =
+                    IntegralGains::<2, 3>::design("translation_poles", &self.translation_poles)
+                        .map_err(at("translation_poles"))?;
+                let law = if translation.has_integral() {
+                    Law::IntegralLee(IntegralLee::new(
+                        model,
+                        translation,
+                        design::<2>("attitude_poles", &self.attitude_poles)?,
+                    ))
+                } else {
+                    Law::Lee(LeeController::new(
+                        model,
+                        LeeGains::from_poles(&self.translation_poles, &self.attitude_poles)
+                            .map_err(at("translation_poles"))?,
+                    ))
+                };
+                (law, self.cascade_poles())
+            }
             ControllerKind::Euler => (
                 Law::Euler(EulerCascade::new(
                     model,
@@ -344,6 +479,43 @@ impl ControllerConfig {
         Ok(BuiltLaw { law, poles })
     }
 
+    /// Rejects an integral pole count or an estimator for a law that does not have them.
+    fn check_options(&self, kind: ControllerKind) -> Result<(), ControllerConfigError> {
+        let law = kind.name();
+        let unavailable = |key: &'static str, what: &'static str| ControllerConfigError {
+            key,
+            source: ControlDesignError::NotAvailable { what, law },
+        };
+        let count = |poles: &[Pole]| poles.iter().map(Pole::order).sum::<usize>();
+        let integral = "the integral of the error (one pole more than the plain order)";
+        let plain_lists: &[(&'static str, &[Pole], usize)] = match kind {
+            ControllerKind::Dynamic | ControllerKind::QuasiStatic => &[],
+            ControllerKind::Inertial => &[
+                ("along_poles", &self.along_poles, 2),
+                ("lateral_poles", &self.lateral_poles, 4),
+                ("delta_poles", &self.delta_poles, 2),
+            ],
+            ControllerKind::Lee => &[],
+            ControllerKind::Euler | ControllerKind::Mellinger | ControllerKind::Brescianini => {
+                &[("translation_poles", &self.translation_poles, 2)]
+            }
+        };
+        for &(key, poles, plain) in plain_lists {
+            if count(poles) != plain {
+                return Err(unavailable(key, integral));
+            }
+        }
+        if self.estimator.is_some()
+            && !matches!(kind, ControllerKind::Dynamic | ControllerKind::QuasiStatic)
+        {
+            return Err(unavailable(
+                "estimator",
+                "the estimator (only the dynamic and quasi-static laws have it)",
+            ));
+        }
+        Ok(())
+    }
+
     fn quasi_static_gains(&self) -> Result<QuasiStaticGains, ControllerConfigError> {
         QuasiStaticGains::from_poles(&self.along_poles, &self.lateral_poles, &self.delta_poles)
             .map_err(|source| ControllerConfigError {
@@ -369,6 +541,14 @@ impl ControllerConfig {
     }
 }
 
+/// The gains of one pole list that may carry the integral, its error naming the list.
+fn design_integral<const N: usize, const M: usize>(
+    key: &'static str,
+    poles: &[Pole],
+) -> Result<IntegralGains<N, M>, ControllerConfigError> {
+    IntegralGains::design(key, poles).map_err(|source| ControllerConfigError { key, source })
+}
+
 /// The gains of one pole list, its error naming the list.
 fn design<const N: usize>(
     key: &'static str,
@@ -384,7 +564,21 @@ mod serde_impls {
     use serde::de::{self, Deserializer, MapAccess, Visitor};
     use serde::ser::{SerializeStruct, Serializer};
 
-    use super::{ControllerKind, Pole};
+    use super::{ControllerKind, EstimatorKind, Pole};
+
+    impl<'de> serde::Deserialize<'de> for EstimatorKind {
+        fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+            let name = String::deserialize(deserializer)?;
+            match name.as_str() {
+                "thrust-scale" => Ok(EstimatorKind::ThrustScale),
+                "disturbance" => Ok(EstimatorKind::Disturbance),
+                "both" => Ok(EstimatorKind::Both),
+                other => Err(de::Error::custom(format!(
+                    "unknown estimator kind `{other}`; allowed: thrust-scale, disturbance, both"
+                ))),
+            }
+        }
+    }
 
     impl<'de> serde::Deserialize<'de> for ControllerKind {
         fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {

@@ -76,7 +76,10 @@ pub use integral::{
     IntegralState,
 };
 pub use inversion::{AttitudeError, Inversion, invert, torque_for};
-pub use law::{BuiltLaw, ControllerConfig, ControllerConfigError, ControllerKind, Law, LawVisitor};
+pub use law::{
+    BuiltLaw, ControllerConfig, ControllerConfigError, ControllerKind, EstimatorConfig, Law,
+    LawVisitor,
+};
 pub use quasi_static::QuasiStaticFeedback;
 pub use thresholds::{
     DEFAULT_ANTIPODAL_THRESHOLD, DEFAULT_FREE_FALL_THRESHOLD, DEFAULT_ORTHOGONAL_THRESHOLD,

@@ -121,7 +121,7 @@ fn fly_prepared(
     replay: bool,
 ) -> Result<(Flight, Vec<aerobat_sim::TraceRow>), CommandError> {
     let _lock = output::lock_dir(dir)?;
-    let csv = output::trace_writer(dir)?;
+    let csv = output::trace_writer(dir, prepared.law.has_integral_states())?;
     let mut recorder = Recorder::new(Some(csv), expected_rows(prepared), output::PLOT_ROWS);
     if let Some(progress) = progress {
         recorder = recorder.with_progress(progress);

@@ -210,6 +210,35 @@ pub struct Summary {
     pub peak_rotor_force: Option<f64>,
     /// Wall-clock time of the simulation, s.
     pub wall_time_s: f64,
+    /// The integral and estimator states at the end, for the laws that have them (absent
+    /// otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub integral: Option<IntegralSummary>,
+}
+
+/// The final integral and estimator states of a run (`summary.json`'s `integral`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct IntegralSummary {
+    /// ∫d dt (world; ∫d̄ dt in reference coordinates for the quasi-static law), m·s.
+    pub position_integral: [f64; 3],
+    /// ∫δ dt, rad·s.
+    pub twist_integral: f64,
+    /// The estimated thrust scale k̂ (1 without the estimate).
+    pub thrust_scale: f64,
+    /// The estimated additive acceleration â, world, m/s².
+    pub disturbance: [f64; 3],
+}
+
+impl From<&aerobat_core::IntegralReport> for IntegralSummary {
+    fn from(r: &aerobat_core::IntegralReport) -> Self {
+        let (q, a) = (&r.position_integral, &r.disturbance_world);
+        Self {
+            position_integral: [q.x, q.y, q.z],
+            twist_integral: r.twist_integral,
+            thrust_scale: r.thrust_scale,
+            disturbance: [a.x, a.y, a.z],
+        }
+    }
 }
 
 /// A finite value or `None`.
@@ -259,6 +288,7 @@ impl Summary {
             saturated_time: get(|m| m.saturated_time),
             peak_rotor_force: get(|m| m.peak_rotor_force),
             wall_time_s,
+            integral: report.final_integral.as_ref().map(IntegralSummary::from),
         }
     }
 
@@ -401,10 +431,21 @@ pub fn lock_dir(dir: &Path) -> Result<DirLock, OutputError> {
 
 /// Opens `dir/trace.csv` as a CSV trace writer, under its temporary name until
 /// [`PendingFile::commit`] ([`CsvTraceWriter::into_inner`] gives the file back).
-pub fn trace_writer(dir: &Path) -> Result<CsvTraceWriter<PendingFile>, OutputError> {
+///
+/// With `integral`, the integral laws' columns (`aerobat_sim::trace::INTEGRAL_COLUMNS`) follow
+/// the others.
+pub fn trace_writer(
+    dir: &Path,
+    integral: bool,
+) -> Result<CsvTraceWriter<PendingFile>, OutputError> {
     let path = dir.join("trace.csv");
     let file = PendingFile::create(&path)?;
-    CsvTraceWriter::new(file).map_err(|e| OutputError::io(&path, e))
+    if integral {
+        CsvTraceWriter::with_integral_columns(file)
+    } else {
+        CsvTraceWriter::new(file)
+    }
+    .map_err(|e| OutputError::io(&path, e))
 }
 
 /// Writes `value` as pretty JSON to `path`, atomically ([`write_atomic`]).

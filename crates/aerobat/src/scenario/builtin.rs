@@ -30,11 +30,16 @@ impl Builtin {
 }
 
 /// Every built-in scenario, in the order `aerobat list` shows them.
-pub const BUILTIN: [Builtin; 7] = [
+pub const BUILTIN: [Builtin; 8] = [
     Builtin {
         name: "paper",
         summary: "Fig. 4 of the paper: curtate cycloid with a climb, d(0) = (1, 0.5, 0) m, δ(0) = 0.99π, slow poles (all −1.5)",
         toml: include_str!("../../scenarios/paper.toml"),
+    },
+    Builtin {
+        name: "paper-integral",
+        summary: "the paper's scenario with integral action (5 position, 3 δ poles) and the thrust-scale estimate",
+        toml: include_str!("../../scenarios/paper-integral.toml"),
     },
     Builtin {
         name: "loop",

@@ -17,7 +17,7 @@ const HOVER: &str = "[trajectory]\nkind = \"hover\"\n";
 
 #[test]
 fn every_builtin_loads_with_its_own_name() {
-    assert_eq!(BUILTIN.len(), 7);
+    assert_eq!(BUILTIN.len(), 8);
     for b in &BUILTIN {
         let s = b.scenario().unwrap_or_else(|e| panic!("{}: {e}", b.name));
         assert_eq!(s.name, b.name);
