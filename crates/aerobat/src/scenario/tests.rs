@@ -118,7 +118,7 @@ fn bad_files_name_the_key() {
         (
             "[controller]\nposition_poles = [-1, -1, -1]\n",
             "controller.position_poles",
-            "needs 4 poles",
+            "takes 4 poles, or 5",
         ),
         (
             "[controller]\ndelta_poles = [-1, 1]\n",
@@ -229,7 +229,7 @@ fn syntax_errors_give_line_and_column() {
 #[test]
 fn resolve_rejects_unknown_names_listing_the_builtins() {
     let err = Scenario::resolve("no-such-scenario").unwrap_err();
-    assert!(err.to_string().contains("paper, loop"), "{err}");
+    assert!(err.to_string().contains("paper, paper-integral, loop"), "{err}");
 }
 
 #[test]
