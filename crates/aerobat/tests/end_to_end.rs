@@ -206,6 +206,59 @@ fn hover() {
     check("hover", "quasi-static", 1e-4);
 }
 
+/// The paper with integral action and the thrust-scale estimate: a perfect model keeps the
+/// estimate at its consistent value k̂ = 1 on every row, the integral columns follow the others,
+/// and summary.json carries the final integral states.
+#[test]
+fn paper_integral() {
+    let dir = tmp_dir("e2e-paper-integral");
+    let out = aerobat(&["fly", "paper-integral", "--out", dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", out.stderr);
+    let trace = Trace::read(&dir.join("trace.csv"));
+    trace.assert_design_header();
+    let tail: Vec<&str> = trace.header[trace.header.len() - 8..]
+        .iter()
+        .map(String::as_str)
+        .collect();
+    assert_eq!(
+        tail,
+        [
+            "integral_x",
+            "integral_y",
+            "integral_z",
+            "integral_delta",
+            "thrust_scale",
+            "disturbance_x",
+            "disturbance_y",
+            "disturbance_z"
+        ]
+    );
+    let rows = trace.rows.len();
+    assert!(rows > 1000, "only {rows} rows");
+    for k in 0..rows {
+        let k_hat = trace.get(k, "thrust_scale");
+        assert!((k_hat - 1.0).abs() < 1e-12, "row {k}: k̂ = {k_hat}");
+    }
+    let last = rows - 1;
+    let final_d = ["dx", "dy", "dz"]
+        .iter()
+        .map(|c| trace.get(last, c).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(final_d < 1e-4, "final error {final_d:e} m");
+    let s = read_summary(&dir);
+    assert_eq!(s["status"], "completed");
+    assert!(
+        s["integral"]["thrust_scale"].is_number(),
+        "{}",
+        s["integral"]
+    );
+    assert_eq!(
+        s["integral"]["position_integral"].as_array().map(Vec::len),
+        Some(3)
+    );
+}
+
 /// Every built-in is covered above.
 #[test]
 fn every_builtin_is_tested() {
@@ -214,6 +267,7 @@ fn every_builtin_is_tested() {
         names,
         [
             "paper",
+            "paper-integral",
             "loop",
             "barrel-roll",
             "figure-eight",

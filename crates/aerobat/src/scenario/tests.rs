@@ -229,7 +229,10 @@ fn syntax_errors_give_line_and_column() {
 #[test]
 fn resolve_rejects_unknown_names_listing_the_builtins() {
     let err = Scenario::resolve("no-such-scenario").unwrap_err();
-    assert!(err.to_string().contains("paper, paper-integral, loop"), "{err}");
+    assert!(
+        err.to_string().contains("paper, paper-integral, loop"),
+        "{err}"
+    );
 }
 
 #[test]
