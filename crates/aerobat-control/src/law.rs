@@ -479,8 +479,21 @@ impl ControllerConfig {
         Ok(BuiltLaw { law, poles })
     }
 
-    /// Rejects an integral pole count or an estimator for a law that does not have them.
-    fn check_options(&self, kind: ControllerKind) -> Result<(), ControllerConfigError> {
+    /// Rejects an integral pole count or an estimator for a law that does not have them,
+    /// without designing any gains: whether this configuration's options fit `kind` at all
+    /// (`aerobat compare` flies, by default, the kinds whose options fit).
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_control::{ControllerConfig, ControllerKind, Pole};
+    /// let mut config = ControllerConfig::default();
+    /// assert!(config.check_options(ControllerKind::Euler).is_ok());
+    /// config.translation_poles = vec![Pole::Real(-1.5); 3]; // Lee's integral term
+    /// assert!(config.check_options(ControllerKind::Lee).is_ok());
+    /// let err = config.check_options(ControllerKind::Euler).unwrap_err();
+    /// assert_eq!(err.key, "translation_poles");
+    /// ```
+    pub fn check_options(&self, kind: ControllerKind) -> Result<(), ControllerConfigError> {
         let law = kind.name();
         let unavailable = |key: &'static str, what: &'static str| ControllerConfigError {
             key,

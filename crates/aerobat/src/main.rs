@@ -85,7 +85,8 @@ enum Command {
     Compare {
         /// A built-in scenario name or a path to a .toml file.
         scenario: String,
-        /// Comma-separated controller kinds (default: every kind `aerobat list` shows).
+        /// Comma-separated controller kinds (default: every kind `aerobat list` shows whose options
+        /// the scenario's [controller] table fits; the others are named on stderr).
         #[arg(long, value_name = "A,B,...", value_delimiter = ',', value_parser = parse_kind)]
         controllers: Option<Vec<ControllerKind>>,
         /// Also write replay.html, one vehicle per controller animated in 3-D.
@@ -288,7 +289,27 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 dt: run.dt,
                 duration: run.duration,
             };
-            let kinds = controllers.unwrap_or_else(|| ControllerKind::ALL.to_vec());
+            // By default every kind whose options the scenario's [controller] table fits (an
+            // integral pole count or an estimator exists only for some laws); the others are
+            // named on stderr. Kinds asked for by name must all fit.
+            let kinds = controllers.unwrap_or_else(|| {
+                ControllerKind::ALL
+                    .iter()
+                    .copied()
+                    .filter(|&kind| match s.controller.check_options(kind) {
+                        Ok(()) => true,
+                        Err(e) => {
+                            warn(&format!(
+                                "compare: skipping {}: controller.{}: {}",
+                                kind.name(),
+                                e.key,
+                                e.source
+                            ));
+                            false
+                        }
+                    })
+                    .collect()
+            });
             let c = commands::compare(s, &kinds, overrides, run.out.as_deref(), replay)
                 .map_err(|e| anyhow::anyhow!("{scenario}: {e}"))?;
             emit(&format!(

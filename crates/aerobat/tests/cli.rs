@@ -279,6 +279,61 @@ fn show_prints_a_file_that_loads() {
     assert_eq!(s.name, "waypoints");
 }
 
+/// A scenario with integral poles and an estimator compares, by default, the laws whose
+/// options fit, and names the others with the key that rules them out; asked for by name, a
+/// law that does not fit is an error.
+#[test]
+fn compare_by_default_flies_the_laws_the_options_fit() {
+    let dir = tmp_dir("compare-integral");
+    let out = aerobat(&[
+        "compare",
+        "paper-integral",
+        "--duration",
+        "1",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", out.stderr);
+    let csv = std::fs::read_to_string(dir.join("compare.csv")).expect("compare.csv");
+    let kinds: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap_or(""))
+        .collect();
+    assert_eq!(kinds, ["dynamic", "quasi-static"], "{csv}");
+    assert!(
+        out.stderr
+            .contains("compare: skipping lee: controller.estimator:"),
+        "{}",
+        out.stderr
+    );
+    assert!(
+        out.stderr
+            .contains("compare: skipping euler: controller.translation_poles:"),
+        "{}",
+        out.stderr
+    );
+    std::fs::remove_dir_all(&dir).ok();
+
+    let named = aerobat(&[
+        "compare",
+        "paper-integral",
+        "--controllers",
+        "dynamic,euler",
+        "--duration",
+        "1",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(!named.status.success());
+    assert!(
+        named.stderr.contains("translation_poles"),
+        "{}",
+        named.stderr
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn compare_writes_the_table_and_overlay() {
     let dir = tmp_dir("compare");
