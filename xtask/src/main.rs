@@ -1,12 +1,14 @@
 //! aerobat's developer tasks, std only: `cargo xtask verify [--quick]` runs a linear list of
 //! named checks (format, lints, tests, benches in test mode, docs, layering) and stops at the
 //! first failure with a hint on how to fix it; `cargo xtask layers` runs only the mechanical
-//! check of the crate layering of ARCHITECTURE.md; `cargo xtask bench` runs the
+//! check of the crate layering of ARCHITECTURE.md (verify also proves that the control stack
+//! builds `no_std` and links into a C program, `nostd.rs`); `cargo xtask bench` runs the
 //! criterion benchmarks and writes `target/bench-summary.json` and the tables of
 //! `docs/performance.md` (see `bench.rs`).
 
 mod bench;
 mod layers;
+mod nostd;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -89,6 +91,12 @@ const STEPS: &[Step] = &[
         },
         hint: "a crate depends on something the layering rules of ARCHITECTURE.md forbid; remove the dependency or move the code to the right layer",
     },
+    Step {
+        name: "nostd",
+        slow: true,
+        run: nostd::check,
+        hint: "so3, core or control no longer build `no_std` (a std-only method or dependency; docs/embedded.md), or the system C compiler cannot link the static library; rebuild it with `cargo build --release --manifest-path crates/aerobat-ffi/nostd-check/Cargo.toml`",
+    },
 ];
 
 fn cargo(root: &Path, args: &[&str], envs: &[(&str, &str)]) -> Result<(), String> {
@@ -144,7 +152,7 @@ fn verify(root: &Path, quick: bool) -> ExitCode {
 }
 
 const USAGE: &str =
-    "usage: cargo xtask <verify [--quick] | layers | bench [--peer] [--collect] [-- <filter>]>";
+    "usage: cargo xtask <verify [--quick] | layers | nostd | bench [--peer] [--collect] [-- <filter>]>";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -161,6 +169,16 @@ fn main() -> ExitCode {
             &root,
             &rest.iter().map(|s| (*s).to_owned()).collect::<Vec<_>>(),
         ),
+        ["nostd"] => match nostd::check(&root) {
+            Ok(()) => {
+                println!("nostd ok");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("{e}");
+                ExitCode::FAILURE
+            }
+        },
         ["layers"] => match layers::check(&root) {
             Ok(v) if v.is_empty() => {
                 println!("layers ok");

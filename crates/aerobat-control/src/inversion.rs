@@ -9,6 +9,8 @@ use aerobat_core::{
     ControlError, FiniteCheck, ReferenceSample, RigidBodyParams, RigidBodyState, Singularity,
 };
 use aerobat_so3::{So3Error, TiltTwist};
+#[cfg(not(feature = "std"))]
+use nalgebra::ComplexField as _;
 use nalgebra::{Rotation3, Vector2, Vector3};
 
 /// The attitude error D = R_Rᵀ R of a state against a reference sample, its tilt–twist

@@ -16,6 +16,8 @@
 //! singular configurations ([`Thresholds`], [`BaselineThresholds`]) or non-finite input.
 //! Gravity is the reference sample's `gravity_world`.
 
+#![cfg_attr(not(feature = "std"), no_std)]
+
 pub mod baselines;
 mod dynamic;
 mod error;

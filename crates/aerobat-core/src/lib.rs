@@ -6,6 +6,8 @@
 //! Conventions (docs/conventions.md): SI units, world z up, `world_from_body` = R with the body
 //! axes as columns, `omega_body` = ω with Ṙ = R·hat(ω).
 
+#![cfg_attr(not(feature = "std"), no_std)]
+
 mod controller;
 mod finite;
 mod plant;

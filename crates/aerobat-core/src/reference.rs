@@ -290,7 +290,9 @@ macro_rules! forward_reference {
     )+};
 }
 
-forward_reference!(&R, Box<R>);
+forward_reference!(&R);
+#[cfg(feature = "std")]
+forward_reference!(Box<R>);
 
 /// A constant sample is a (stationary) reference of its own order (a `Snap` sample answers
 /// [`Reference::sample`] with `Snap`: it has nothing more).

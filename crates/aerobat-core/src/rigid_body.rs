@@ -279,7 +279,8 @@ impl RigidBodyParams {
             eigen.eigenvalues[1],
             eigen.eigenvalues[2],
         ];
-        moments.sort_by(f64::total_cmp);
+        // Unstable is the same order here: values equal under `total_cmp` are the same bits.
+        moments.sort_unstable_by(f64::total_cmp);
         if !(moments[0] > 0.0) {
             return Err(ParamError::InertiaNotPositiveDefinite {
                 min_eigenvalue: moments[0],

@@ -5,6 +5,8 @@
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 use crate::hat;
+#[cfg(not(feature = "std"))]
+use nalgebra::{ComplexField as _, RealField as _};
 
 /// Largest θ² at which [`rodrigues_coefficients`] uses its series (θ < 0.3 rad). The first
 /// omitted terms there are θ¹⁴/15! ≈ 3.7e-20 and θ¹⁴/16! ≈ 2.3e-21, far below half an ulp.

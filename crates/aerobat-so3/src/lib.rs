@@ -7,6 +7,8 @@
 //! maps body coordinates to world coordinates and its angular velocity in body coordinates is
 //! `ω = vee(Rᵀ Ṙ)`, so `Ṙ = R·hat(ω)`.
 
+#![cfg_attr(not(feature = "std"), no_std)]
+
 mod exp_log;
 mod tilt_twist;
 

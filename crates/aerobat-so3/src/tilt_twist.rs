@@ -17,6 +17,8 @@ use core::f64::consts::PI;
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
 use crate::{So3Error, hat};
+#[cfg(not(feature = "std"))]
+use nalgebra::{ComplexField as _, RealField as _};
 
 /// Smallest margin 1 + D_zᶻ accepted by [`TiltTwist::from_rotation`] and
 /// [`TiltTwist::from_parts`]: the tilt angle is then within ≈ 1.4e-15 rad of π, P and δ are still

@@ -18,6 +18,8 @@ use super::{
 use crate::error::ControlDesignError;
 use crate::gains::{Pole, ScalarGains};
 use crate::inversion::{check_finite, torque_for};
+#[cfg(not(feature = "std"))]
+use nalgebra::{ComplexField as _, RealField as _};
 
 /// Gains of [`EulerCascade`]:
 /// - translation `position()` = [k_p, k_d] (s⁻², s⁻¹): a_d = r̈_R − k_p e − k_d ė, so near

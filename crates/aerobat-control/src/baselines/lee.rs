@@ -520,7 +520,7 @@ impl Controller for IntegralLee {
     fn integral_report(&self, z: &Vector3<f64>) -> Option<aerobat_core::IntegralReport> {
         let b = self.bound;
         Some(aerobat_core::IntegralReport {
-            position_integral: z.map(|v| v.clamp(-b, b)),
+            position_integral: z.map(|v| crate::integral::clamp_validated(v, -b, b)),
             twist_integral: 0.0,
             thrust_scale: 1.0,
             disturbance_world: Vector3::zeros(),
@@ -541,7 +541,7 @@ impl Controller for IntegralLee {
     ) -> Result<ControlOutput<Vector3<f64>>, ControlError> {
         check_finite(x, z.as_slice(), r)?;
         let b = self.bound;
-        let q = z.map(|v| v.clamp(-b, b));
+        let q = z.map(|v| crate::integral::clamp_validated(v, -b, b));
         let ki = self.translation.integral();
         let (wrench, diagnostics) = self.law.solve(x, r, Some((ki, &q)))?;
         let e_x = x.position_world - r.position_derivatives[0];

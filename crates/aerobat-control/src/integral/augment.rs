@@ -4,7 +4,7 @@
 use aerobat_core::RigidBodyState;
 use nalgebra::Vector3;
 
-use super::estimator::{AntiWindup, Estimator, bounded_rate};
+use super::estimator::{AntiWindup, Estimator, bounded_rate, clamp_validated};
 use super::state::IntegralState;
 
 /// The integral and estimator configuration of one law: which integrals run (a zero `bound`
@@ -39,10 +39,8 @@ impl Augmentation {
     pub(crate) fn integrals(&self, state: &IntegralState) -> (Vector3<f64>, f64) {
         let b = &self.position_bound;
         (
-            Vector3::from_fn(|i, _| state.position_integral[i].clamp(-b[i], b[i])),
-            state
-                .twist_integral
-                .clamp(-self.twist_bound, self.twist_bound),
+            Vector3::from_fn(|i, _| clamp_validated(state.position_integral[i], -b[i], b[i])),
+            clamp_validated(state.twist_integral, -self.twist_bound, self.twist_bound),
         )
     }
 

@@ -144,6 +144,19 @@ impl Estimator {
     }
 }
 
+/// `value` clamped into [lo, hi] with bounds validated at construction (lo ≤ hi): what
+/// `f64::clamp` computes, without its panic on lo > hi, which the hot path must not contain.
+#[inline]
+pub(crate) fn clamp_validated(value: f64, lo: f64, hi: f64) -> f64 {
+    if value < lo {
+        lo
+    } else if value > hi {
+        hi
+    } else {
+        value
+    }
+}
+
 /// The rate of a state kept in [lo, hi]: zero where the state is at (or past) a bound and the
 /// rate points outward (conditional integration), the rate itself otherwise.
 #[inline]
@@ -306,10 +319,12 @@ impl AntiWindup {
     pub(crate) fn model(&self, state: &IntegralState) -> (f64, Vector3<f64>) {
         let b = self.disturbance;
         (
-            state
-                .thrust_scale
-                .clamp(self.thrust_scale[0], self.thrust_scale[1]),
-            state.disturbance_world.map(|v| v.clamp(-b, b)),
+            clamp_validated(
+                state.thrust_scale,
+                self.thrust_scale[0],
+                self.thrust_scale[1],
+            ),
+            state.disturbance_world.map(|v| clamp_validated(v, -b, b)),
         )
     }
 }

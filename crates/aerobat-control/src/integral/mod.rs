@@ -23,4 +23,4 @@ pub use gains::{IntegralDynamicGains, IntegralGains, IntegralQuasiStaticGains};
 pub use quasi_static::IntegralQuasiStaticFeedback;
 pub use state::IntegralState;
 
-pub(crate) use estimator::bounded_rate;
+pub(crate) use estimator::{bounded_rate, clamp_validated};
