@@ -39,6 +39,11 @@ const RULES: &[Rule] = &[
         external_only: Some(NO_STD_FRIENDLY),
     },
     Rule {
+        krate: "aerobat-ffi",
+        internal: &["aerobat-so3", "aerobat-core", "aerobat-control"],
+        external_only: Some(&["nalgebra"]),
+    },
+    Rule {
         krate: "aerobat-plant",
         internal: &["aerobat-so3", "aerobat-core"],
         external_only: None,

@@ -7,6 +7,7 @@
 //! `docs/performance.md` (see `bench.rs`).
 
 mod bench;
+mod header;
 mod layers;
 mod nostd;
 
@@ -92,6 +93,12 @@ const STEPS: &[Step] = &[
         hint: "a crate depends on something the layering rules of ARCHITECTURE.md forbid; remove the dependency or move the code to the right layer",
     },
     Step {
+        name: "header",
+        slow: false,
+        run: header::check,
+        hint: "the C ABI changed: run `cargo xtask header` and commit crates/aerobat-ffi/include/aerobat.h",
+    },
+    Step {
         name: "nostd",
         slow: true,
         run: nostd::check,
@@ -151,8 +158,7 @@ fn verify(root: &Path, quick: bool) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-const USAGE: &str =
-    "usage: cargo xtask <verify [--quick] | layers | nostd | bench [--peer] [--collect] [-- <filter>]>";
+const USAGE: &str = "usage: cargo xtask <verify [--quick] | layers | header | nostd | bench [--peer] [--collect] [-- <filter>]>";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -169,6 +175,16 @@ fn main() -> ExitCode {
             &root,
             &rest.iter().map(|s| (*s).to_owned()).collect::<Vec<_>>(),
         ),
+        ["header"] => match header::write(&root) {
+            Ok(()) => {
+                println!("wrote {}", header::HEADER);
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("{e}");
+                ExitCode::FAILURE
+            }
+        },
         ["nostd"] => match nostd::check(&root) {
             Ok(()) => {
                 println!("nostd ok");

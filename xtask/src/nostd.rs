@@ -1,9 +1,12 @@
-//! The `no_std` proof of `cargo xtask verify`: builds `crates/aerobat-ffi/nostd-check` (a
-//! `#![no_std]` static library over aerobat-so3, aerobat-core and aerobat-control without their
-//! `std` feature, with its own panic handler; release profile, opt-level 3, panic = abort, fat
-//! LTO) and links it into its C program `check.c` with the system C compiler (`$CC`, default
-//! `cc`), then runs the program. A std anywhere in the library's dependency graph fails the
-//! build (std brings a second panic handler); the program fails if a law's thrust is wrong.
+//! The `no_std` proof of `cargo xtask verify`: builds `crates/aerobat-ffi/nostd-check` (the C
+//! ABI of aerobat-ffi as a `#![no_std]` static library over aerobat-so3, aerobat-core and
+//! aerobat-control without their `std` feature, with aerobat-ffi's own panic handler; release
+//! profile, opt-level 3, panic = abort, fat LTO), links it into its C program `check.c` with the
+//! system C compiler (`$CC`, default `cc`) and runs it. A std anywhere in the library's
+//! dependency graph fails the build (std brings a second panic handler); the program fails if a
+//! law misbehaves. Then it rebuilds the library with `panic-unreachable` (the panic handler
+//! calls an undefined symbol) and links `check_evaluate.c`, which calls every per-period
+//! function, with `-Wl,--gc-sections`: the link fails if a panic is reachable from them.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -15,14 +18,31 @@ pub const CRATE_DIR: &str = "crates/aerobat-ffi/nostd-check";
 pub fn check(root: &Path) -> Result<(), String> {
     let crate_dir = root.join(CRATE_DIR);
     let target_dir = root.join("target").join("nostd-check");
+    let include = format!("-I{}", root.join("crates/aerobat-ffi/include").display());
     let library = build_staticlib(&crate_dir, &target_dir, &[])?;
     let program = target_dir.join("nostd-check");
     link_c(
         &[crate_dir.join("check.c")],
         &[library.as_path()],
         &program,
-        &[],
+        &[&include],
     )?;
+    run(&program)?;
+    let library = build_staticlib(
+        &crate_dir,
+        &target_dir,
+        &["--features", "panic-unreachable"],
+    )?;
+    let program = target_dir.join("nostd-check-evaluate");
+    link_c(
+        &[crate_dir.join("check_evaluate.c")],
+        &[library.as_path()],
+        &program,
+        &[&include, "-Wl,--gc-sections"],
+    )
+    .map_err(|e| {
+        format!("{e}: a panic is reachable from a per-period function (`aerobat_panic_is_reachable` above)")
+    })?;
     run(&program)
 }
 
@@ -82,9 +102,9 @@ pub fn link_c(
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_owned());
     let status = Command::new(&cc)
         .args(["-std=c11", "-O2", "-Wall", "-Wextra", "-Werror"])
+        .args(extra_args)
         .args(sources)
         .args(libraries)
-        .args(extra_args)
         .arg("-o")
         .arg(output)
         .status()

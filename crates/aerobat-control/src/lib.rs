@@ -25,6 +25,7 @@ mod gains;
 mod integral;
 mod inversion;
 mod quasi_static;
+mod rate_command;
 mod thresholds;
 
 pub use baselines::{
@@ -44,6 +45,7 @@ pub use integral::{
 };
 pub use inversion::{AttitudeError, Inversion, invert, torque_for};
 pub use quasi_static::QuasiStaticFeedback;
+pub use rate_command::RateCommand;
 pub use thresholds::{
     DEFAULT_ANTIPODAL_THRESHOLD, DEFAULT_FREE_FALL_THRESHOLD, DEFAULT_ORTHOGONAL_THRESHOLD,
     Thresholds,

@@ -1,23 +1,95 @@
-/* Links the no_std static library and checks that each moving-frame law hovers near m·g. */
+/* The no_std static library through the header: builds each moving-frame law variant, flies
+ * ten 2 ms periods near a climbing reference and checks the thrust, the held update and the
+ * status codes. Linked without -lm or any Rust runtime by `cargo xtask nostd`. */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
-int aerobat_nostd_check_thrust(double pole, double *thrust);
+#include "aerobat.h"
+
+static int failures = 0;
+
+static void expect(int ok, const char *what) {
+    if (!ok) {
+        fprintf(stderr, "nostd-check: FAILED: %s\n", what);
+        failures++;
+    }
+}
+
+static AerobatReference climbing_reference(double t) {
+    AerobatReference r;
+    memset(&r, 0, sizeof r);
+    r.t = t;
+    r.position_derivatives[0][0] = 1.0 + 0.2 * t;
+    r.position_derivatives[0][2] = 2.0;
+    r.position_derivatives[1][0] = 0.2;
+    for (int i = 0; i < 3; i++) r.world_from_reference[4 * i] = 1.0;
+    r.specific_thrust[0] = 9.81;
+    r.gravity_world[2] = -9.81;
+    r.order = AEROBAT_ORDER_FULL;
+    return r;
+}
+
+static AerobatState near_state(void) {
+    AerobatState x;
+    memset(&x, 0, sizeof x);
+    x.position_world[0] = 1.05;
+    x.position_world[2] = 1.98;
+    x.velocity_world[0] = 0.18;
+    for (int i = 0; i < 3; i++) x.world_from_body[4 * i] = 1.0;
+    return x;
+}
+
+static void fly(const char *name, uint32_t law, uint32_t position_count, uint32_t estimator) {
+    AerobatConfig config;
+    expect(aerobat_config_default(law, &config) == AEROBAT_STATUS_OK, "config_default");
+    config.position_poles.count = position_count;
+    config.estimator = estimator;
+    static AerobatController controller; /* static memory, as firmware would hold it */
+    AerobatStatus s = aerobat_controller_create(&controller, &config);
+    expect(s == AEROBAT_STATUS_OK, aerobat_status_message(s));
+    AerobatState x = near_state();
+    AerobatReference r = climbing_reference(0.0);
+    expect(aerobat_controller_reset(&controller, &x, &r) == AEROBAT_STATUS_OK, "reset");
+    AerobatWrench w = {0};
+    AerobatDiagnostics d;
+    for (int k = 0; k < 10; k++) {
+        r = climbing_reference(0.002 * k);
+        s = aerobat_controller_evaluate(&controller, &x, &r, &w, &d);
+        expect(s == AEROBAT_STATUS_OK, aerobat_status_message(s));
+        expect(aerobat_controller_advance(&controller, 0.002) == AEROBAT_STATUS_OK, "advance");
+    }
+    printf("nostd-check: %-22s thrust %.12f N, |d| %.3e m\n", name, w.thrust,
+           sqrt(d.position_error_reference[0] * d.position_error_reference[0] +
+                d.position_error_reference[2] * d.position_error_reference[2]));
+    /* m·g = 7.848 N; a 5 cm error at slow poles moves it by a few percent. */
+    expect(fabs(w.thrust - 7.848) < 0.1 * 7.848, "thrust near m g");
+    expect(aerobat_controller_advance(&controller, 0.002) == AEROBAT_STATUS_NO_EVALUATION,
+           "a second advance is refused");
+}
 
 int main(void) {
-    double thrust[4];
-    if (aerobat_nostd_check_thrust(-1.5, thrust) != 0) {
-        fprintf(stderr, "nostd-check: design rejected\n");
-        return 1;
-    }
-    const char *names[4] = {"dynamic", "quasi-static", "dynamic+integral", "quasi-static+integral"};
-    for (int i = 0; i < 4; i++) {
-        printf("nostd-check: %-22s thrust %.12f N\n", names[i], thrust[i]);
-        /* m·g = 7.848 N; the states are near the reference, so within 30 %. */
-        if (!(fabs(thrust[i] - 7.848) < 0.3 * 7.848)) {
-            fprintf(stderr, "nostd-check: %s thrust out of range\n", names[i]);
-            return 1;
-        }
-    }
-    return 0;
+    fly("dynamic", AEROBAT_LAW_DYNAMIC, 4, AEROBAT_ESTIMATOR_NONE);
+    fly("quasi-static", AEROBAT_LAW_QUASI_STATIC, 4, AEROBAT_ESTIMATOR_NONE);
+    fly("dynamic+integral", AEROBAT_LAW_DYNAMIC, 5, AEROBAT_ESTIMATOR_THRUST_SCALE);
+    fly("quasi-static+integral", AEROBAT_LAW_QUASI_STATIC, 5, AEROBAT_ESTIMATOR_BOTH);
+
+    AerobatController garbage;
+    memset(&garbage, 0, sizeof garbage);
+    AerobatState x = near_state();
+    AerobatReference r = climbing_reference(0.0);
+    AerobatWrench w;
+    expect(aerobat_controller_evaluate(&garbage, &x, &r, &w, NULL) == AEROBAT_STATUS_NOT_CREATED,
+           "uncreated memory is refused");
+    expect(aerobat_controller_evaluate(NULL, &x, &r, &w, NULL) == AEROBAT_STATUS_NULL_POINTER,
+           "NULL is refused");
+    AerobatConfig config;
+    aerobat_config_default(AEROBAT_LAW_DYNAMIC, &config);
+    config.position_poles.poles[0].re = 0.5;
+    expect(aerobat_controller_create(&garbage, &config) == AEROBAT_STATUS_INVALID_POLES,
+           "an unstable pole is refused");
+    expect(sizeof(AerobatController) == AEROBAT_CONTROLLER_SIZE, "size constant");
+    expect(_Alignof(AerobatController) == AEROBAT_CONTROLLER_ALIGN, "alignment constant");
+    if (failures == 0) printf("nostd-check: ok\n");
+    return failures == 0 ? 0 : 1;
 }
