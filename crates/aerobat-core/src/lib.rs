@@ -8,6 +8,11 @@
 
 #![cfg_attr(not(feature = "std"), no_std)]
 
+/// nalgebra, re-exported: the vector and matrix types of this crate's API are this version's
+/// (write `aerobat_core::nalgebra::Vector3` and no version of your own can mismatch).
+#[doc(no_inline)]
+pub use nalgebra;
+
 mod controller;
 mod finite;
 mod plant;
@@ -19,7 +24,7 @@ pub use controller::{
     ControlError, ControlOutput, Controller, Diagnostics, IntegralReport, Singularity,
 };
 pub use finite::FiniteCheck;
-pub use plant::{Actuation, Plant};
+pub use plant::{Actuation, Plant, PlantOutput};
 pub use reference::{Reference, ReferenceError, ReferenceOrder, ReferenceSample};
 pub use rigid_body::{ParamError, RigidBodyParams, RigidBodyState, RigidBodyTangent, Wrench};
 pub use state::{State, Tangent};

@@ -1,6 +1,6 @@
 //! A deterministic cost probe for the closed loop, for use under valgrind where wall-clock
 //! benchmarks are too noisy to compare two builds: `instruction_count <law> <loop> <steps>` flies
-//! the `sim` bench's scenario (reference vehicle, 1 m circle at 0.2 Hz, fixed heading, from rest)
+//! the `sim` bench's scenario (reference vehicle as the paper's Σ, 1 m circle at 0.2 Hz, fixed heading, from rest)
 //! with `<law>` = `dynamic` | `quasi-static` (default gains), or their integral variants with
 //! the estimator (`dynamic-integral` | `quasi-static-integral`: every pole at −1.5 with the
 //! integral on every axis and on δ, estimator `both` at its default poles), for `<steps>` steps
@@ -27,7 +27,7 @@ use aerobat_control::{
     IntegralQuasiStaticFeedback, IntegralQuasiStaticGains, Pole,
 };
 use aerobat_core::Controller;
-use aerobat_plant::Quadrotor;
+use aerobat_plant::IdealQuadrotor;
 use aerobat_sim::{SimConfig, Simulation};
 
 #[path = "../benches/support/scenario.rs"]
@@ -39,7 +39,7 @@ use scenario::{ContinuousLoop, DT, SampledLoop, circle, dynamic, quasi_static, s
 fn dynamic_integral() -> IntegralDynamicFeedback {
     let poles = [Pole::Real(DEFAULT_POLE); 5];
     let gains = IntegralDynamicGains::from_poles(&poles, &poles[..3]).expect("stable poles");
-    IntegralDynamicFeedback::new(*Quadrotor::reference().params().rigid_body(), gains)
+    IntegralDynamicFeedback::new(*IdealQuadrotor::reference().rigid_body(), gains)
         .with_estimator(Estimator::with_default_poles(EstimatorKind::Both))
 }
 
@@ -48,7 +48,7 @@ fn quasi_static_integral() -> IntegralQuasiStaticFeedback {
     let poles = [Pole::Real(DEFAULT_POLE); 5];
     let gains = IntegralQuasiStaticGains::from_poles(&poles[..3], &poles, &poles[..3])
         .expect("stable poles");
-    IntegralQuasiStaticFeedback::new(*Quadrotor::reference().params().rigid_body(), gains)
+    IntegralQuasiStaticFeedback::new(*IdealQuadrotor::reference().rigid_body(), gains)
         .with_estimator(Estimator::with_default_poles(EstimatorKind::Both))
 }
 
@@ -62,7 +62,7 @@ enum Kind {
 }
 
 fn fly<C: Controller + Clone>(law: C, kind: Kind, steps: u32) {
-    let plant = Quadrotor::reference();
+    let plant = IdealQuadrotor::reference();
     let reference = circle();
     match kind {
         Kind::Flight | Kind::ContinuousFlight => {

@@ -9,6 +9,11 @@
 
 #![cfg_attr(not(feature = "std"), no_std)]
 
+/// nalgebra, re-exported: the vector and matrix types of this crate's API are this version's
+/// (write `aerobat_so3::nalgebra::Vector3` and no version of your own can mismatch).
+#[doc(no_inline)]
+pub use nalgebra;
+
 mod exp_log;
 mod tilt_twist;
 

@@ -53,10 +53,19 @@ impl<const N: usize, const M: usize> IntegralGains<N, M> {
             for (index, pole) in poles.iter().enumerate() {
                 let (re, im) = (pole.real_part(), pole.imaginary_part());
                 if !(re.is_finite() && im.is_finite()) {
-                    return Err(ControlDesignError::NonFinitePole { index, re, im });
+                    return Err(ControlDesignError::NonFinitePole {
+                        subsystem,
+                        index,
+                        re,
+                        im,
+                    });
                 }
                 if re >= 0.0 {
-                    return Err(ControlDesignError::UnstablePole { index, re });
+                    return Err(ControlDesignError::UnstablePole {
+                        subsystem,
+                        index,
+                        re,
+                    });
                 }
             }
             Err(ControlDesignError::WrongPoleCountOrIntegral {
