@@ -8,6 +8,7 @@
 //! `docs/performance.md` (see `bench.rs`).
 
 mod bench;
+mod ffi;
 mod header;
 mod layers;
 mod nostd;
@@ -259,7 +260,7 @@ fn verify(root: &Path, quick: bool) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-const USAGE: &str = "usage: cargo xtask <verify [--quick] | layers | header | nostd | bench [--peer] [--collect] [-- <filter>]>";
+const USAGE: &str = "usage: cargo xtask <verify [--quick] | layers | header | nostd | ffi | bench [--peer] [--collect] [-- <filter>]>";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -276,6 +277,16 @@ fn main() -> ExitCode {
             &root,
             &rest.iter().map(|s| (*s).to_owned()).collect::<Vec<_>>(),
         ),
+        ["ffi"] => match ffi::run_client(&root) {
+            Ok(()) => {
+                println!("ffi ok");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("{e}");
+                ExitCode::FAILURE
+            }
+        },
         ["header"] => match header::write(&root) {
             Ok(()) => {
                 println!("wrote {}", header::HEADER);

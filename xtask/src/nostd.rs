@@ -26,6 +26,7 @@ pub fn check(root: &Path) -> Result<(), String> {
         &[library.as_path()],
         &program,
         &[&include],
+        &[],
     )?;
     run(&program)?;
     let library = build_staticlib(
@@ -39,6 +40,7 @@ pub fn check(root: &Path) -> Result<(), String> {
         &[library.as_path()],
         &program,
         &[&include, "-Wl,--gc-sections"],
+        &[],
     )
     .map_err(|e| {
         format!("{e}: a panic is reachable from a per-period function (`aerobat_panic_is_reachable` above)")
@@ -93,11 +95,14 @@ fn package_lib_name(manifest: &Path) -> Result<String, String> {
 }
 
 /// Compiles and links `sources` with `libraries` into `output` with the system C compiler.
+/// `extra_args` come before the sources (include paths, linker options), `link_args` after the
+/// libraries (system libraries they need).
 pub fn link_c(
     sources: &[PathBuf],
     libraries: &[&Path],
     output: &Path,
     extra_args: &[&str],
+    link_args: &[&str],
 ) -> Result<(), String> {
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_owned());
     let status = Command::new(&cc)
@@ -105,6 +110,7 @@ pub fn link_c(
         .args(extra_args)
         .args(sources)
         .args(libraries)
+        .args(link_args)
         .arg("-o")
         .arg(output)
         .status()
