@@ -5,9 +5,11 @@
 //! check of the crate layering of ARCHITECTURE.md (verify also proves that the control stack
 //! builds `no_std` and links into a C program, `nostd.rs`); `cargo xtask bench` runs the
 //! criterion benchmarks and writes `target/bench-summary.json` and the tables of
-//! `docs/performance.md` (see `bench.rs`).
+//! `docs/performance.md` (see `bench.rs`); `cargo xtask browser` runs the headless-Chromium test
+//! of the replay pages (see `browser.rs`).
 
 mod bench;
+mod browser;
 mod ffi;
 mod header;
 mod layers;
@@ -260,7 +262,7 @@ fn verify(root: &Path, quick: bool) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-const USAGE: &str = "usage: cargo xtask <verify [--quick] | layers | header | nostd | ffi | bench [--peer] [--collect] [-- <filter>]>";
+const USAGE: &str = "usage: cargo xtask <verify [--quick] | layers | header | nostd | ffi | browser | bench [--peer] [--collect] [-- <filter>]>";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -304,6 +306,13 @@ fn main() -> ExitCode {
             }
             Err(e) => {
                 eprintln!("{e}");
+                ExitCode::FAILURE
+            }
+        },
+        ["browser"] => match browser::test(&root) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("xtask browser: {e}");
                 ExitCode::FAILURE
             }
         },

@@ -19,7 +19,7 @@ pub enum ControlDesignError {
     /// A pole is not in the open left half plane: the error dynamics would not be asymptotically
     /// stable.
     #[error(
-        "{subsystem}: pole {index} has real part {re} >= 0 (the error dynamics would not be asymptotically stable)"
+        "{subsystem}: pole {index} has real part {re} >= 0; a pole must have a negative real part (asymptotically stable error dynamics)"
     )]
     UnstablePole {
         /// The subsystem the poles were meant for (e.g. "position x", "twist", "Lee attitude").
@@ -53,6 +53,14 @@ pub enum ControlDesignError {
         integral: usize,
         /// How many poles were given.
         got: usize,
+    },
+    /// An option the chosen law does not have.
+    #[error("{what} is not available for the {law} law")]
+    NotAvailable {
+        /// The option.
+        what: &'static str,
+        /// The law's name.
+        law: &'static str,
     },
     /// A limit of the anti-windup or the estimator is NaN, infinite, or out of its range.
     #[error("{name} must be {requirement}, got {value}")]

@@ -56,14 +56,19 @@ mod error;
 mod gains;
 mod integral;
 mod inversion;
+// The configuration (pole lists in `Vec`s, names as `String`s) is host-side: std only.
+#[cfg(feature = "std")]
+mod law;
 mod quasi_static;
 mod rate_command;
 mod thresholds;
 
 pub use baselines::{
-    BaselineThresholds, DEFAULT_ATTITUDE_POLE, DEFAULT_GIMBAL_LOCK_THRESHOLD,
-    DEFAULT_HEADING_THRESHOLD, DEFAULT_HORIZONTAL_THRESHOLD, EulerCascade, EulerFeedforward,
-    EulerGains, InertialQuasiStatic, IntegralLee, LeeAttitude, LeeController, LeeDesired, LeeGains,
+    BaselineThresholds, BrescianiniController, BrescianiniGains, DEFAULT_ATTITUDE_POLE,
+    DEFAULT_GIMBAL_LOCK_THRESHOLD, DEFAULT_HEADING_THRESHOLD, DEFAULT_HORIZONTAL_THRESHOLD,
+    EulerCascade, EulerFeedforward, EulerGains, InertialQuasiStatic, IntegralLee, LeeAttitude,
+    LeeController, LeeDesired, LeeGains, MellingerController, MellingerGains, MellingerIntegral,
+    MellingerState, mellinger_attitude_error, tilt_prioritized_split,
 };
 pub use dynamic::{DynamicFeedback, InitialThrust};
 pub use error::ControlDesignError;
@@ -76,6 +81,11 @@ pub use integral::{
     IntegralState,
 };
 pub use inversion::{AttitudeError, Inversion, invert, torque_for};
+#[cfg(feature = "std")]
+pub use law::{
+    BuiltLaw, ControllerConfig, ControllerConfigError, ControllerKind, EstimatorConfig, Law,
+    LawVisitor,
+};
 pub use quasi_static::QuasiStaticFeedback;
 pub use rate_command::RateCommand;
 pub use thresholds::{

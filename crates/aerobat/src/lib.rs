@@ -8,7 +8,9 @@
 //! [`RigidBodyState`], [`ReferenceSample`], [`Wrench`], the [`Plant`] and [`Controller`] traits)
 //! at the top level. The CLI's own layers are public too: [`scenario`] (TOML scenario files and
 //! the built-in scenarios), [`run`] (building and running a scenario), [`output`] (trace CSV,
-//! summary JSON, tables) and [`plot`] (SVG figures), behind the default `cli` feature: with
+//! summary JSON, tables), [`plot`] (SVG figures), and the 3-D pictures: [`view`] (the
+//! `[output]` table, the scene and its camera), [`pose`] (`pose.svg`, the paper's Fig. 4) and
+//! [`replay`] (`replay.html`, the animated page), behind the default `cli` feature: with
 //! `default-features = false` the crate is the re-exports alone and builds none of the CLI's
 //! dependencies (clap, plotters, toml, csv, indicatif, anyhow, serde).
 //!
@@ -45,9 +47,15 @@ pub mod output;
 #[cfg(feature = "cli")]
 pub mod plot;
 #[cfg(feature = "cli")]
+pub mod pose;
+#[cfg(feature = "cli")]
+pub mod replay;
+#[cfg(feature = "cli")]
 pub mod run;
 #[cfg(feature = "cli")]
 pub mod scenario;
+#[cfg(feature = "cli")]
+pub mod view;
 
 /// The README's code blocks, compiled and run as doc tests (its library section is
 /// `examples/plan_and_fly.rs`, which `tests/readme.rs` checks word for word).

@@ -53,7 +53,7 @@ struct RunArgs {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Fly a scenario and write trace.csv, summary.json and plots (path, error, attitude, rotors, margins).
+    /// Fly a scenario and write trace.csv, summary.json and plots (path, error, attitude, rotors, margins, pose).
     Fly {
         /// A built-in scenario name (see `aerobat list`) or a path to a .toml file.
         #[arg(default_value = "paper")]
@@ -61,9 +61,12 @@ enum Command {
         /// Controller: dynamic, quasi-static, or a baseline: lee, inertial, euler.
         #[arg(long, short, value_name = "KIND", value_parser = parse_kind)]
         controller: Option<ControllerKind>,
-        /// Do not draw the SVG plots.
+        /// Do not draw the SVG plots (pose.svg included).
         #[arg(long)]
         no_plots: bool,
+        /// Also write replay.html, the flight animated in 3-D (one self-contained page).
+        #[arg(long)]
+        replay: bool,
         /// Write a trace larger than 2 GB (refused otherwise; the size is predicted from the
         /// steps and the decimation).
         #[arg(long)]
@@ -82,10 +85,12 @@ enum Command {
     Compare {
         /// A built-in scenario name or a path to a .toml file.
         scenario: String,
-        /// Comma-separated controller kinds.
-        #[arg(long, value_name = "A,B,...", value_delimiter = ',', value_parser = parse_kind,
-              default_value = "dynamic,quasi-static,lee,inertial,euler")]
-        controllers: Vec<ControllerKind>,
+        /// Comma-separated controller kinds (default: every kind `aerobat list` shows).
+        #[arg(long, value_name = "A,B,...", value_delimiter = ',', value_parser = parse_kind)]
+        controllers: Option<Vec<ControllerKind>>,
+        /// Also write replay.html, one vehicle per controller animated in 3-D.
+        #[arg(long)]
+        replay: bool,
         #[command(flatten)]
         run: RunArgs,
     },
@@ -197,6 +202,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             scenario,
             controller,
             no_plots,
+            replay,
             force,
             run,
         } => {
@@ -218,6 +224,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             let ticker = bar.clone();
             let options = commands::FlyOptions {
                 plots: !no_plots,
+                replay,
                 force,
                 progress: Some(Box::new(move |t: f64, duration: f64| {
                     ticker.set_position((1000.0 * t / duration).clamp(0.0, 1000.0) as u64);
@@ -272,6 +279,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Compare {
             scenario,
             controllers,
+            replay,
             run,
         } => {
             let s = load(&scenario)?;
@@ -280,12 +288,14 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 dt: run.dt,
                 duration: run.duration,
             };
-            let c = commands::compare(s, &controllers, overrides, run.out.as_deref())
+            let kinds = controllers.unwrap_or_else(|| ControllerKind::ALL.to_vec());
+            let c = commands::compare(s, &kinds, overrides, run.out.as_deref(), replay)
                 .map_err(|e| anyhow::anyhow!("{scenario}: {e}"))?;
             emit(&format!(
-                "{}wrote {}/{{compare.csv, compare.md, compare.svg, <controller>/…}}\n",
+                "{}wrote {}/{{compare.csv, compare.md, compare.svg,{} <controller>/…}}\n",
                 aerobat::output::compare_text(&c.rows),
-                c.dir.display()
+                c.dir.display(),
+                if replay { " replay.html," } else { "" }
             ))?;
             Ok(ExitCode::SUCCESS)
         }
