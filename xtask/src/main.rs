@@ -2,14 +2,18 @@
 //! named checks (format, lints, tests, feature builds, the examples, benches in test mode, docs,
 //! layering) and stops at the
 //! first failure with a hint on how to fix it; `cargo xtask layers` runs only the mechanical
-//! check of the crate layering of ARCHITECTURE.md; `cargo xtask bench` runs the
+//! check of the crate layering of ARCHITECTURE.md (verify also proves that the control stack
+//! builds `no_std` and links into a C program, `nostd.rs`); `cargo xtask bench` runs the
 //! criterion benchmarks and writes `target/bench-summary.json` and the tables of
 //! `docs/performance.md` (see `bench.rs`); `cargo xtask browser` runs the headless-Chromium test
 //! of the replay pages (see `browser.rs`).
 
 mod bench;
 mod browser;
+mod ffi;
+mod header;
 mod layers;
+mod nostd;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -149,6 +153,18 @@ const STEPS: &[Step] = &[
         },
         hint: "a crate depends on something the layering rules of ARCHITECTURE.md forbid; remove the dependency or move the code to the right layer",
     },
+    Step {
+        name: "header",
+        slow: false,
+        run: header::check,
+        hint: "the C ABI changed: run `cargo xtask header` and commit crates/aerobat-ffi/include/aerobat.h",
+    },
+    Step {
+        name: "nostd",
+        slow: true,
+        run: nostd::check,
+        hint: "so3, core or control no longer build `no_std` (a std-only method or dependency; docs/embedded.md), or the system C compiler cannot link the static library; rebuild it with `cargo build --release --manifest-path crates/aerobat-ffi/nostd-check/Cargo.toml`",
+    },
 ];
 
 /// The library crates, each after the crates it depends on.
@@ -246,7 +262,7 @@ fn verify(root: &Path, quick: bool) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-const USAGE: &str = "usage: cargo xtask <verify [--quick] | layers | browser | bench [--peer] [--collect] [-- <filter>]>";
+const USAGE: &str = "usage: cargo xtask <verify [--quick] | layers | header | nostd | ffi | browser | bench [--peer] [--collect] [-- <filter>]>";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -263,6 +279,36 @@ fn main() -> ExitCode {
             &root,
             &rest.iter().map(|s| (*s).to_owned()).collect::<Vec<_>>(),
         ),
+        ["ffi"] => match ffi::run_client(&root) {
+            Ok(()) => {
+                println!("ffi ok");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("{e}");
+                ExitCode::FAILURE
+            }
+        },
+        ["header"] => match header::write(&root) {
+            Ok(()) => {
+                println!("wrote {}", header::HEADER);
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("{e}");
+                ExitCode::FAILURE
+            }
+        },
+        ["nostd"] => match nostd::check(&root) {
+            Ok(()) => {
+                println!("nostd ok");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("{e}");
+                ExitCode::FAILURE
+            }
+        },
         ["browser"] => match browser::test(&root) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {

@@ -36,6 +36,8 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+#![cfg_attr(not(feature = "std"), no_std)]
+
 /// The core types this crate's API takes and returns (the [`Controller`] seam, its inputs and
 /// outputs), re-exported so a controller-only user needs no `aerobat-core` dependency of their
 /// own.
@@ -54,8 +56,11 @@ mod error;
 mod gains;
 mod integral;
 mod inversion;
+// The configuration (pole lists in `Vec`s, names as `String`s) is host-side: std only.
+#[cfg(feature = "std")]
 mod law;
 mod quasi_static;
+mod rate_command;
 mod thresholds;
 
 pub use baselines::{
@@ -76,11 +81,13 @@ pub use integral::{
     IntegralState,
 };
 pub use inversion::{AttitudeError, Inversion, invert, torque_for};
+#[cfg(feature = "std")]
 pub use law::{
     BuiltLaw, ControllerConfig, ControllerConfigError, ControllerKind, EstimatorConfig, Law,
     LawVisitor,
 };
 pub use quasi_static::QuasiStaticFeedback;
+pub use rate_command::RateCommand;
 pub use thresholds::{
     DEFAULT_ANTIPODAL_THRESHOLD, DEFAULT_FREE_FALL_THRESHOLD, DEFAULT_ORTHOGONAL_THRESHOLD,
     Thresholds,

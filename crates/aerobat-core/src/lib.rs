@@ -6,6 +6,8 @@
 //! Conventions (docs/conventions.md): SI units, world z up, `world_from_body` = R with the body
 //! axes as columns, `omega_body` = ω with Ṙ = R·hat(ω).
 
+#![cfg_attr(not(feature = "std"), no_std)]
+
 /// nalgebra, re-exported: the vector and matrix types of this crate's API are this version's
 /// (write `aerobat_core::nalgebra::Vector3` and no version of your own can mismatch).
 #[doc(no_inline)]

@@ -313,6 +313,7 @@ impl<R: Reference + ?Sized> Reference for &R {
 }
 
 /// A boxed reference samples exactly as the one it holds.
+#[cfg(feature = "std")]
 impl<R: Reference + ?Sized> Reference for Box<R> {
     #[inline]
     fn sample_into(

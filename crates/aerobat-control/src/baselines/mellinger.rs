@@ -18,6 +18,8 @@ use super::{
 use crate::error::ControlDesignError;
 use crate::gains::{Pole, ScalarGains};
 use crate::inversion::check_finite;
+#[cfg(not(feature = "std"))]
+use nalgebra::ComplexField as _;
 
 /// The integral terms of [`MellingerController`], each per axis and as the firmware's ratio to
 /// its proportional gain (so that they scale with poles chosen for another vehicle), with the
