@@ -3,7 +3,8 @@
 //! the tilt α and twist δ (`attitude.svg`), the rotor forces with their limits and the thrust
 //! (`rotors.svg`), and the free-fall and singularity margins (`margins.svg`); and the overlay of
 //! `aerobat compare` (`compare.svg`). Every panel has a title, axis labels with units and a
-//! legend. Only plotters' SVG backend is used.
+//! legend. Only plotters' SVG backend is used, drawing into memory; each file is then written
+//! atomically (a full disk or an interruption leaves no half-written figure).
 
 use std::path::Path;
 
@@ -11,7 +12,7 @@ use aerobat_sim::TraceRow;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::output::OutputError;
+use crate::output::{OutputError, write_atomic};
 
 /// Pixel size of one panel.
 const PANEL: (u32, u32) = (900, 300);
@@ -240,14 +241,18 @@ fn figure(
     draw: impl FnOnce(&[Area<'_>]) -> Result<(), String>,
 ) -> Result<(), OutputError> {
     let height = PANEL.1 * panels as u32 + 40;
-    let root = SVGBackend::new(path, (PANEL.0, height)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| plot_err(path, e))?;
-    let root = root
-        .titled(title, ("sans-serif", 22))
-        .map_err(|e| plot_err(path, e))?;
-    let areas = root.split_evenly((panels, 1));
-    draw(&areas).map_err(|e| plot_err(path, e))?;
-    root.present().map_err(|e| plot_err(path, e))
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (PANEL.0, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| plot_err(path, e))?;
+        let root = root
+            .titled(title, ("sans-serif", 22))
+            .map_err(|e| plot_err(path, e))?;
+        let areas = root.split_evenly((panels, 1));
+        draw(&areas).map_err(|e| plot_err(path, e))?;
+        root.present().map_err(|e| plot_err(path, e))?;
+    }
+    write_atomic(path, svg.as_bytes())
 }
 
 fn time_range(rows: &[TraceRow]) -> (f64, f64) {
@@ -443,7 +448,23 @@ pub fn write_run_plots(
 
 /// The path against the reference in the x–y, x–z and y–z planes, equal axis scales.
 fn path_figure(path: &Path, tag: &str, rows: &[TraceRow]) -> Result<(), OutputError> {
-    let root = SVGBackend::new(path, (1500, 560)).into_drawing_area();
+    let mut svg = String::new();
+    draw_path_figure(
+        SVGBackend::with_string(&mut svg, (1500, 560)).into_drawing_area(),
+        path,
+        tag,
+        rows,
+    )?;
+    write_atomic(path, svg.as_bytes())
+}
+
+/// [`path_figure`]'s drawing into `root` (`path` names the file in errors).
+fn draw_path_figure(
+    root: Area<'_>,
+    path: &Path,
+    tag: &str,
+    rows: &[TraceRow],
+) -> Result<(), OutputError> {
     root.fill(&WHITE).map_err(|e| plot_err(path, e))?;
     let root = root
         .titled(
