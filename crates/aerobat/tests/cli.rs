@@ -344,3 +344,32 @@ fn campaign_is_reproducible_and_thread_count_independent() {
     assert_eq!(s1["completed"], s2["completed"]);
     assert!(s1["max_position_error"]["p50"].is_number(), "{s1}");
 }
+
+#[test]
+fn vectors_longer_than_three_are_refused_with_their_length() {
+    for (name, extra, field) in [
+        (
+            "position-4",
+            "[initial_error]\nposition = [1, 2, 3, 4]\n",
+            "initial_error.position",
+        ),
+        (
+            "gravity-4",
+            "[simulation]\ngravity = [0, 0, -9.81, 0]\n",
+            "simulation.gravity",
+        ),
+    ] {
+        rejects(
+            name,
+            &format!("{HOVER}{extra}"),
+            field,
+            "found 4 element(s)",
+        );
+    }
+    rejects(
+        "waypoint-6",
+        "[heading]\nkind = \"fixed\"\n[trajectory]\nkind = \"waypoints\"\npoints = [[0, 0, 1], [1, 2, 3, 4, 5, 6]]\n",
+        "trajectory.points[1]",
+        "found 6 element(s)",
+    );
+}

@@ -7,8 +7,10 @@
 use serde::Deserialize;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 
-/// A 3-vector as written: `[x, y, z]`.
-pub type Vec3 = [f64; 3];
+/// A 3-vector as written: `[x, y, z]`, exactly three numbers (a longer list is refused with its
+/// length, as a shorter one is, rather than cut to three).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Vec3(pub [f64; 3]);
 
 /// The whole file.
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -307,6 +309,34 @@ impl<'de> Deserialize<'de> for NumberOrRow {
             }
         }
         deserializer.deserialize_any(EntryVisitor)
+    }
+}
+
+impl<'de> Deserialize<'de> for Vec3 {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Vec3Visitor;
+        impl<'de> Visitor<'de> for Vec3Visitor {
+            type Value = Vec3;
+            fn expecting(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                f.write_str("an array of length 3")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Vec3, A::Error> {
+                let mut v = [0.0; 3];
+                let mut len = 0;
+                while let Some(x) = seq.next_element::<f64>()? {
+                    if let Some(slot) = v.get_mut(len) {
+                        *slot = x;
+                    }
+                    len += 1;
+                }
+                if len == 3 {
+                    Ok(Vec3(v))
+                } else {
+                    Err(de::Error::invalid_length(len, &self))
+                }
+            }
+        }
+        deserializer.deserialize_seq(Vec3Visitor)
     }
 }
 

@@ -14,6 +14,7 @@ fn error_of(src: &str) -> ScenarioError {
 }
 
 const HOVER: &str = "[trajectory]\nkind = \"hover\"\n";
+const HOVER_FIXED: &str = "[trajectory]\nkind = \"hover\"\n[heading]\nkind = \"fixed\"\n";
 
 #[test]
 fn every_builtin_loads_with_its_own_name() {
@@ -266,4 +267,67 @@ fn humanize_rewrites_serde_messages() {
         humanize("invalid length 2, expected an array of length 3"),
         "expected an array of 3 numbers [x, y, z], found 2 element(s)"
     );
+}
+
+/// Every 3-vector key refuses a list of 4 (and of 2) entries, naming the key and the length,
+/// instead of cutting it to three.
+#[test]
+fn every_three_vector_refuses_other_lengths() {
+    let keys = [
+        ("[trajectory]\nkind = \"hover\"\n", "position", "trajectory"),
+        (
+            "[trajectory]\nkind = \"line\"\nend = [0, 0, 1]\n",
+            "start",
+            "trajectory",
+        ),
+        (
+            "[trajectory]\nkind = \"line\"\nstart = [0, 0, 1]\n",
+            "end",
+            "trajectory",
+        ),
+        ("[trajectory]\nkind = \"circle\"\n", "center", "trajectory"),
+        ("[trajectory]\nkind = \"circle\"\n", "normal", "trajectory"),
+        (
+            "[trajectory]\nkind = \"barrel-roll\"\n",
+            "axis_point",
+            "trajectory",
+        ),
+        (
+            "[trajectory]\nkind = \"barrel-roll\"\n",
+            "direction",
+            "trajectory",
+        ),
+        ("[trajectory]\nkind = \"cycloid\"\n", "origin", "trajectory"),
+        (HOVER_FIXED, "direction", "heading"),
+        (HOVER_FIXED, "position", "initial_error"),
+        (HOVER_FIXED, "velocity", "initial_error"),
+        (HOVER_FIXED, "tilt_axis", "initial_error"),
+        (HOVER_FIXED, "omega", "initial_error"),
+        (HOVER_FIXED, "gravity", "simulation"),
+        (HOVER_FIXED, "velocity", "simulation.wind"),
+        (HOVER_FIXED, "amplitude", "simulation.wind"),
+    ];
+    for (base, key, table) in keys {
+        for (list, len) in [("[1, 0, 0, 4]", 4), ("[1, 0]", 2)] {
+            let src = if table == "trajectory" {
+                format!("{base}{key} = {list}\n[heading]\nkind = \"fixed\"\n")
+            } else if table == "heading" {
+                format!("{base}{key} = {list}\n")
+            } else {
+                format!("{base}[{table}]\n{key} = {list}\n")
+            };
+            let err = error_of(&src);
+            let path = format!("{table}.{key}");
+            assert_eq!(err.path(), Some(path.as_str()), "{src:?} gave {err}");
+            assert!(
+                err.to_string()
+                    .contains(&format!("3 numbers [x, y, z], found {len} element(s)")),
+                "{src:?} gave {err}"
+            );
+        }
+    }
+    let err =
+        error_of("[trajectory]\nkind = \"waypoints\"\npoints = [[0, 0, 1], [1, 0, 1, 0, 0, 0]]\n");
+    assert_eq!(err.path(), Some("trajectory.points[1]"), "{err}");
+    assert!(err.to_string().contains("found 6 element(s)"), "{err}");
 }

@@ -55,14 +55,14 @@ fn non_negative(path: &str, v: f64) -> Result<f64> {
     }
 }
 
-fn vector(path: &str, v: Vec3) -> Result<Vector3<f64>> {
+fn vector(path: &str, v: [f64; 3]) -> Result<Vector3<f64>> {
     for (i, c) in v.iter().enumerate() {
         finite(&format!("{path}[{i}]"), *c)?;
     }
     Ok(Vector3::from(v))
 }
 
-fn direction(path: &str, v: Vec3) -> Result<Vector3<f64>> {
+fn direction(path: &str, v: [f64; 3]) -> Result<Vector3<f64>> {
     let v = vector(path, v)?;
     let n = v.norm();
     if n > 1e-9 && n.is_finite() {
@@ -370,7 +370,7 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
         });
     };
     let path = |k: &str| join(p, k);
-    let vec_or = |k: &str, v: Option<Vec3>, d: [f64; 3]| vector(&path(k), v.unwrap_or(d));
+    let vec_or = |k: &str, v: Option<Vec3>, d: [f64; 3]| vector(&path(k), v.map_or(d, |v| v.0));
     let pos_or = |k: &str, v: Option<f64>, d: f64| positive(&path(k), v.unwrap_or(d));
     let two_g = 2.0 * STANDARD_GRAVITY;
     let shape = match kind {
@@ -395,7 +395,7 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
             };
             Shape::Line {
                 start: vec_or("start", t.start, [0.0, 0.0, 1.0])?,
-                end: vector(&path("end"), end)?,
+                end: vector(&path("end"), end.0)?,
                 start_time: finite(&path("start_time"), t.start_time.unwrap_or(0.0))?,
                 move_duration: pos_or("move_duration", t.move_duration, 5.0)?,
             }
@@ -404,7 +404,7 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
             only(p, kind, &present, &["center", "normal", "radius", "speed"])?;
             Shape::Circle {
                 center: vec_or("center", t.center, [0.0, 0.0, 1.0])?,
-                normal: direction(&path("normal"), t.normal.unwrap_or([0.0, 0.0, 1.0]))?,
+                normal: direction(&path("normal"), t.normal.map_or([0.0, 0.0, 1.0], |n| n.0))?,
                 radius: pos_or("radius", t.radius, 1.0)?,
                 speed: pos_or("speed", t.speed, 1.0)?,
             }
@@ -439,7 +439,10 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
                     "centripetal_acceleration",
                 ],
             )?;
-            let direction = direction(&path("direction"), t.direction.unwrap_or([1.0, 0.0, 0.0]))?;
+            let direction = direction(
+                &path("direction"),
+                t.direction.map_or([1.0, 0.0, 0.0], |d| d.0),
+            )?;
             if direction.z.abs() > (1.0 - 1e-6) * direction.norm() {
                 return invalid(
                     &path("direction"),
@@ -525,7 +528,7 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
             let points = points
                 .iter()
                 .enumerate()
-                .map(|(i, w)| vector(&format!("{p}.points[{i}]"), *w))
+                .map(|(i, w)| vector(&format!("{p}.points[{i}]"), w.0))
                 .collect::<Result<Vec<_>>>()?;
             let closed = t.closed.unwrap_or(false);
             let timing = match (t.durations, t.max_speed, t.max_acceleration) {
@@ -605,7 +608,8 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
 
 fn heading(h: raw::HeadingFile) -> Result<HeadingSpec> {
     let p = "heading";
-    let dir = |d: Option<Vec3>| direction(&join(p, "direction"), d.unwrap_or([1.0, 0.0, 0.0]));
+    let dir =
+        |d: Option<Vec3>| direction(&join(p, "direction"), d.map_or([1.0, 0.0, 0.0], |d| d.0));
     match h.kind.as_deref().unwrap_or("velocity") {
         "velocity" => {
             only(p, "velocity", &[("direction", h.direction.is_some())], &[])?;
@@ -626,7 +630,7 @@ fn initial_error(e: raw::InitialErrorFile) -> Result<InitialError> {
     let tilt_axis = match e.tilt_axis {
         Some(a) => {
             let path = join(p, "tilt_axis");
-            let a = direction(&path, a)?;
+            let a = direction(&path, a.0)?;
             let horizontal = Vector3::new(a.x, a.y, 0.0);
             if horizontal.norm() < 1e-6 * a.norm() {
                 return invalid(
@@ -653,12 +657,12 @@ fn initial_error(e: raw::InitialErrorFile) -> Result<InitialError> {
         );
     }
     Ok(InitialError {
-        position: vector(&join(p, "position"), e.position.unwrap_or([0.0; 3]))?,
-        velocity: vector(&join(p, "velocity"), e.velocity.unwrap_or([0.0; 3]))?,
+        position: vector(&join(p, "position"), e.position.map_or([0.0; 3], |v| v.0))?,
+        velocity: vector(&join(p, "velocity"), e.velocity.map_or([0.0; 3], |v| v.0))?,
         delta,
         tilt,
         tilt_axis,
-        omega: vector(&join(p, "omega"), e.omega.unwrap_or([0.0; 3]))?,
+        omega: vector(&join(p, "omega"), e.omega.map_or([0.0; 3], |v| v.0))?,
     })
 }
 
@@ -725,7 +729,7 @@ fn simulation(s: raw::SimulationFile) -> Result<SimulationSpec> {
         }
     };
     let gravity = match s.gravity {
-        Some(g) => vector(&join(p, "gravity"), g)?,
+        Some(g) => vector(&join(p, "gravity"), g.0)?,
         None => standard_gravity(),
     };
     let command_delay = usize::try_from(s.command_delay.unwrap_or(0)).unwrap_or(usize::MAX);
@@ -792,7 +796,7 @@ fn wind(w: raw::WindFile) -> Result<WindSpec> {
         ("phase", w.phase.is_some()),
         ("altitude", w.altitude.is_some()),
     ];
-    let v = |k: &str, x: Option<Vec3>| vector(&join(p, k), x.unwrap_or([0.0; 3]));
+    let v = |k: &str, x: Option<Vec3>| vector(&join(p, k), x.map_or([0.0; 3], |x| x.0));
     let kind = w.kind.as_deref().unwrap_or("calm");
     match kind {
         "calm" => {
