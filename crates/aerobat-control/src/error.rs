@@ -29,6 +29,19 @@ pub enum ControlDesignError {
         /// Its real part, rad/s.
         re: f64,
     },
+    /// A pole's real part is negative but closer to zero than
+    /// −[`MIN_POLE_DECAY_RATE`](crate::MIN_POLE_DECAY_RATE): no meaningful feedback.
+    #[error(
+        "{subsystem}: pole {index} has real part {re:e}; a pole must decay at least at 1e-6 rad/s (real part <= -1e-6), or its gains vanish"
+    )]
+    NegligiblePole {
+        /// The subsystem the poles were meant for.
+        subsystem: &'static str,
+        /// Position of the pole in the list given.
+        index: usize,
+        /// Its real part, rad/s.
+        re: f64,
+    },
     /// The poles given do not match the order of the subsystem (a conjugate pair counts twice).
     #[error("{subsystem} needs {expected} poles, got {got} (a conjugate pair counts as two)")]
     WrongPoleCount {

@@ -11,6 +11,11 @@ use crate::error::ControlDesignError;
 /// The default pole of every subsystem, rad/s: all error dynamics default to (s + 1.5)ᴺ.
 pub const DEFAULT_POLE: f64 = -1.5;
 
+/// The slowest decay rate a pole may have, rad/s: a real part in (−10⁻⁶, 0) (a time constant
+/// beyond 11 days, down to subnormal numbers such as −5e-324 whose gains underflow to zero) is
+/// refused as [`ControlDesignError::NegligiblePole`] — the design would have no feedback.
+pub const MIN_POLE_DECAY_RATE: f64 = 1e-6;
+
 /// One pole of a linear error dynamics, rad/s.
 ///
 /// # Example
@@ -108,6 +113,13 @@ fn polynomial_for<const N: usize>(
         }
         if re >= 0.0 {
             return Err(ControlDesignError::UnstablePole {
+                subsystem,
+                index,
+                re,
+            });
+        }
+        if re > -MIN_POLE_DECAY_RATE {
+            return Err(ControlDesignError::NegligiblePole {
                 subsystem,
                 index,
                 re,

@@ -67,7 +67,8 @@ pub use baselines::{
 pub use dynamic::{DynamicFeedback, InitialThrust};
 pub use error::ControlDesignError;
 pub use gains::{
-    DEFAULT_POLE, DynamicGains, Pole, QuasiStaticGains, ScalarGains, characteristic_polynomial,
+    DEFAULT_POLE, DynamicGains, MIN_POLE_DECAY_RATE, Pole, QuasiStaticGains, ScalarGains,
+    characteristic_polynomial,
 };
 pub use inversion::{AttitudeError, Inversion, invert, torque_for};
 pub use law::{BuiltLaw, ControllerConfig, ControllerConfigError, ControllerKind, Law, LawVisitor};

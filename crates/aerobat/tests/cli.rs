@@ -373,3 +373,41 @@ fn vectors_longer_than_three_are_refused_with_their_length() {
         "found 6 element(s)",
     );
 }
+
+#[test]
+fn physically_meaningless_values_are_refused_at_load() {
+    for (name, extra, field, words) in [
+        (
+            "fmax-negative",
+            "[vehicle]\nrotor_force_max = -1\n",
+            "vehicle.rotor_force_max",
+            "positive",
+        ),
+        (
+            "too-weak",
+            "[vehicle]\nrotor_force_min = 0\nrotor_force_max = 1\n",
+            "vehicle.rotor_force_max",
+            "cannot hover",
+        ),
+        (
+            "mass-subnormal",
+            "[vehicle]\nmass = 5e-324\n",
+            "vehicle.mass",
+            "between",
+        ),
+        (
+            "mass-huge",
+            "[vehicle]\nmass = 1e308\n",
+            "vehicle.mass",
+            "between",
+        ),
+        (
+            "pole-subnormal",
+            "[controller]\nposition_poles = [-5e-324, -1, -1, -1]\n",
+            "controller.position_poles[0]",
+            "1e-6",
+        ),
+    ] {
+        rejects(name, &format!("{HOVER}{extra}"), field, words);
+    }
+}

@@ -4,7 +4,7 @@
 use approx::assert_relative_eq;
 
 use crate::{
-    ControlDesignError, DynamicGains, Pole, QuasiStaticGains, ScalarGains,
+    ControlDesignError, DynamicGains, MIN_POLE_DECAY_RATE, Pole, QuasiStaticGains, ScalarGains,
     characteristic_polynomial,
 };
 
@@ -104,6 +104,17 @@ fn rejects_unstable_non_finite_and_miscounted_poles() {
             re: 0.5
         })
     );
+    for re in [-5e-324, -1e-7] {
+        assert_eq!(
+            ScalarGains::<3>::from_poles(&[Pole::Real(-1.0), Pole::ConjugatePair { re, im: 1.0 }]),
+            Err(ControlDesignError::NegligiblePole {
+                subsystem: "error dynamics",
+                index: 1,
+                re
+            })
+        );
+    }
+    assert!(ScalarGains::<1>::from_poles(&[Pole::Real(-MIN_POLE_DECAY_RATE)]).is_ok());
     assert!(matches!(
         ScalarGains::<2>::from_poles(&[Pole::Real(f64::NAN), Pole::Real(-1.0)]),
         Err(ControlDesignError::NonFinitePole { index: 0, .. })

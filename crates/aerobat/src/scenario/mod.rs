@@ -23,7 +23,7 @@ pub use aerobat_control::{ControllerConfig, ControllerKind, Pole};
 pub use builtin::{BUILTIN, Builtin, builtin};
 pub use error::ScenarioError;
 pub(crate) use validate::controller_error;
-pub use validate::{DEFAULT_DT, MAX_STEPS};
+pub use validate::{DEFAULT_DT, MASS_RANGE_KG, MAX_STEPS};
 
 /// The position trajectory of a scenario (validated parameters).
 #[derive(Debug, Clone, PartialEq)]

@@ -331,3 +331,63 @@ fn every_three_vector_refuses_other_lengths() {
     assert_eq!(err.path(), Some("trajectory.points[1]"), "{err}");
     assert!(err.to_string().contains("found 6 element(s)"), "{err}");
 }
+
+/// Physically meaningless vehicles and poles are refused at load time, naming the key and why.
+#[test]
+fn meaningless_vehicles_and_poles_are_refused() {
+    let cases: &[(&str, &str, &str)] = &[
+        (
+            "[vehicle]\nrotor_force_max = -1\n",
+            "vehicle.rotor_force_max",
+            "must be positive",
+        ),
+        (
+            "[vehicle]\nrotor_force_max = 0\nrotor_force_min = -1\n",
+            "vehicle.rotor_force_max",
+            "must be positive",
+        ),
+        (
+            "[vehicle]\nrotor_force_max = 1\n",
+            "vehicle.rotor_force_max",
+            "cannot hover",
+        ),
+        (
+            "[vehicle]\nrotor_force_max = 1.962\nrotor_force_min = 0\n",
+            "vehicle.rotor_force_max",
+            "cannot hover",
+        ),
+        (
+            "[vehicle]\nrotor_force_min = 2.5\nrotor_force_max = 5\n",
+            "vehicle.rotor_force_min",
+            "cannot hover",
+        ),
+        (
+            "[vehicle]\nmass = 5e-324\n",
+            "vehicle.mass",
+            "between 1e-6 and 1e6 kg, got 5e-324",
+        ),
+        ("[vehicle]\nmass = 1e308\n", "vehicle.mass", "got 1e308 kg"),
+        ("[model]\nmass = 1e308\n", "model.mass", "between"),
+        (
+            "[controller]\nposition_poles = [-5e-324, -1, -1, -1]\n",
+            "controller.position_poles[0]",
+            "at least at 1e-6 rad/s",
+        ),
+        (
+            "[controller]\ndelta_poles = [{ re = -5e-324, im = 1 }]\n",
+            "controller.delta_poles[0]",
+            "real part -5e-324",
+        ),
+    ];
+    for (extra, path, words) in cases {
+        let err = error_of(&format!("{HOVER_FIXED}{extra}"));
+        assert_eq!(err.path(), Some(*path), "{extra:?} gave {err}");
+        assert!(err.to_string().contains(words), "{extra:?} gave {err}");
+        assert!(err.to_string().len() < 300, "{err}");
+    }
+    // Rotors that can just hold more than the weight load (m·g/4 = 1.962 N).
+    Scenario::from_toml_str(&format!(
+        "{HOVER_FIXED}[vehicle]\nrotor_force_min = 0\nrotor_force_max = 1.97\n"
+    ))
+    .expect("rotors above the hover force load");
+}

@@ -29,6 +29,16 @@ fn invalid<T>(path: &str, reason: impl Into<String>) -> Result<T> {
     Err(ScenarioError::invalid(path, reason))
 }
 
+/// `v` for a message: plain decimals for ordinary magnitudes, `{:e}` for the rest, so that
+/// 1e308 or 5e-324 do not print as 300 digits.
+pub(crate) fn short(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e6).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 fn finite(path: &str, v: f64) -> Result<f64> {
     if v.is_finite() {
         Ok(v)
@@ -53,6 +63,54 @@ fn non_negative(path: &str, v: f64) -> Result<f64> {
     } else {
         invalid(path, format!("must not be negative, got {v}"))
     }
+}
+
+/// The mass range a vehicle (or the controller's model) may have, kg: a milligram to a thousand
+/// tonnes. Beyond it the products the laws form (m·g, m·r⁽⁴⁾) leave double precision — mass
+/// 1e308 overflowed to a non-finite wrench at t = 0, a subnormal 5e-324 gave no thrust at all.
+pub const MASS_RANGE_KG: (f64, f64) = (1e-6, 1e6);
+
+fn mass(path: &str, m: f64) -> Result<f64> {
+    positive(path, m)?;
+    let (lo, hi) = MASS_RANGE_KG;
+    if !(lo..=hi).contains(&m) {
+        return invalid(
+            path,
+            format!("must lie between {lo:e} and {hi:e} kg, got {m:e} kg"),
+        );
+    }
+    Ok(m)
+}
+
+/// Refuses rotors that cannot hold the vehicle in hover: N·F_max ≤ m·‖g‖ (it can only fall) or
+/// N·F_min > m·‖g‖ (it can only climb). The reference's own rotor forces are checked against
+/// the limits when the run is planned.
+fn rotors_hover(vehicle: &VehicleSpec, gravity: &Vector3<f64>) -> Result<()> {
+    let weight = vehicle.mass * gravity.norm();
+    let rotors = 4.0;
+    if rotors * vehicle.rotor_force_max <= weight {
+        return invalid(
+            "vehicle.rotor_force_max",
+            format!(
+                "4 rotors of at most {} N lift {} N, not more than the weight m·|g| = {} N; the vehicle cannot hover",
+                short(vehicle.rotor_force_max),
+                short(rotors * vehicle.rotor_force_max),
+                short(weight)
+            ),
+        );
+    }
+    if rotors * vehicle.rotor_force_min > weight {
+        return invalid(
+            "vehicle.rotor_force_min",
+            format!(
+                "4 rotors of at least {} N push {} N, more than the weight m·|g| = {} N; the vehicle cannot hover",
+                short(vehicle.rotor_force_min),
+                short(rotors * vehicle.rotor_force_min),
+                short(weight)
+            ),
+        );
+    }
+    Ok(())
 }
 
 fn vector(path: &str, v: [f64; 3]) -> Result<Vector3<f64>> {
@@ -130,6 +188,7 @@ pub(crate) fn scenario(file: raw::ScenarioFile) -> Result<Scenario> {
     let controller = controller(file.controller.unwrap_or_default())?;
     let model = file.model.map(|m| model(m, &vehicle)).transpose()?;
     let simulation = simulation(file.simulation.unwrap_or_default())?;
+    rotors_hover(&vehicle, &simulation.gravity)?;
     if let Some(d) = duration
         && d / simulation.dt > MAX_STEPS
     {
@@ -225,7 +284,7 @@ fn vehicle(file: raw::VehicleFile) -> Result<(VehicleSpec, Option<f64>)> {
     let p = "vehicle";
     let mut spec = VehicleSpec::reference();
     if let Some(m) = file.mass {
-        spec.mass = positive(&join(p, "mass"), m)?;
+        spec.mass = mass(&join(p, "mass"), m)?;
     }
     if let Some(i) = &file.inertia {
         spec.inertia = inertia(&join(p, "inertia"), i)?;
@@ -253,6 +312,15 @@ fn vehicle(file: raw::VehicleFile) -> Result<(VehicleSpec, Option<f64>)> {
     }
     if let Some(max) = file.rotor_force_max {
         spec.rotor_force_max = finite(&join(p, "rotor_force_max"), max)?;
+    }
+    if !(spec.rotor_force_max > 0.0) {
+        return invalid(
+            &join(p, "rotor_force_max"),
+            format!(
+                "must be positive (a rotor that cannot push up cannot lift the vehicle), got {} N",
+                short(spec.rotor_force_max)
+            ),
+        );
     }
     if !(spec.rotor_force_min < spec.rotor_force_max) {
         return invalid(
@@ -308,7 +376,7 @@ fn vehicle(file: raw::VehicleFile) -> Result<(VehicleSpec, Option<f64>)> {
 fn model(file: raw::ModelFile, vehicle: &VehicleSpec) -> Result<ModelSpec> {
     let mass = file
         .mass
-        .map(|m| positive("model.mass", m))
+        .map(|m| mass("model.mass", m))
         .transpose()?
         .unwrap_or(vehicle.mass);
     let inertia = file
@@ -682,7 +750,8 @@ pub(crate) fn controller_error(
         _ => &[],
     };
     let path = match err.source {
-        ControlDesignError::UnstablePole { index, .. } => format!("{list}[{index}]"),
+        ControlDesignError::UnstablePole { index, .. }
+        | ControlDesignError::NegligiblePole { index, .. } => format!("{list}[{index}]"),
         ControlDesignError::NonFinitePole { index, re, .. } => {
             match (poles.get(index), re.is_finite()) {
                 (Some(Pole::ConjugatePair { .. }), true) => format!("{list}[{index}].im"),
