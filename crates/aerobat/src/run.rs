@@ -17,7 +17,8 @@ use aerobat_control::{BuiltLaw, Law, LawVisitor, Pole};
 use aerobat_core::{Controller, Plant, Reference, ReferenceError, RigidBodyParams, RigidBodyState};
 use aerobat_flat::{
     BarrelRoll, Circle, DynTrajectory, FigureEight, FlatReference, Heading, Hover, Line, MinSnap,
-    PaperCycloid, PositionTrajectory, TimeAllocation, TimeScaled, Waypoint,
+    PaperCycloid, PositionTrajectory, RotorEnvelope, RotorReport, TimeAllocation, TimeScaled,
+    Waypoint,
 };
 use aerobat_plant::{DrydenParams, MotorLag, Quadrotor, QuadrotorParams, VehicleSpec, Wind};
 use aerobat_sim::{Integrator, NoiseConfig, RunReport, SimConfig, SimError, Simulation, TraceSink};
@@ -304,7 +305,7 @@ impl Prepared {
         };
         let reference = FlatReference::new(trajectory, heading, sim.gravity)
             .map_err(|e| invalid("heading", e))?;
-        Self::scan(&reference, t0, duration, dt)?;
+        Self::scan(&reference, &scenario.vehicle, t0, duration, dt)?;
 
         let model = match &scenario.model {
             Some(m) => RigidBodyParams::new(m.mass, m.inertia),
@@ -379,26 +380,82 @@ impl Prepared {
         Ok(prepared)
     }
 
-    /// Samples the reference over the run so that a planning failure (free fall, undefined
-    /// heading) is reported before anything runs.
+    /// Scans the reference over the run with the planner's feasibility scan
+    /// ([`aerobat_flat::scan`]: a grid of at most 20 000 instants whose local minima of the
+    /// free-fall and heading margins are refined by golden-section search, so a reference that
+    /// touches free fall between grid points is still caught), and checks the nominal rotor
+    /// forces of the reference on `vehicle` against its rotor limits; a planning failure
+    /// (free fall, undefined heading) or a reference the rotors cannot fly is reported, with
+    /// its instant, before anything runs.
     fn scan(
         reference: &ScenarioReference,
+        vehicle: &VehicleSpec,
         t0: f64,
         duration: f64,
         dt: f64,
     ) -> Result<(), ScenarioError> {
-        let n = ((duration / dt).ceil() as usize).clamp(1, 20_000);
-        for k in 0..=n {
-            let t = t0 + duration * k as f64 / n as f64;
-            reference.sample(t).map_err(|e| {
-                let hint = match e {
-                    ReferenceError::HeadingUndefined { .. } => {
-                        "; the velocity heading needs a non-zero velocity off the thrust axis — use heading.kind = \"fixed\" or \"minimal-rotation\""
-                    }
-                    _ => "",
-                };
-                invalid(reference_error_path(&e), format!("{e}{hint}"))
-            })?;
+        let n = ((duration / dt).ceil()).clamp(1.0, 20_000.0);
+        let params = RigidBodyParams::new(vehicle.mass, vehicle.inertia)
+            .map_err(|e| invalid("vehicle", e))?;
+        let limited = vehicle.rotor_force_min.is_finite() || vehicle.rotor_force_max.is_finite();
+        let envelope = if limited {
+            let allocation = *QuadrotorParams::from_spec(vehicle)
+                .map_err(|e| invalid("vehicle", e))?
+                .allocation()
+                .matrix();
+            Some(
+                RotorEnvelope::new(
+                    allocation,
+                    vehicle.rotor_force_min.max(f64::MIN),
+                    vehicle.rotor_force_max.min(f64::MAX),
+                )
+                .map_err(|e| invalid("vehicle", e))?,
+            )
+        } else {
+            None
+        };
+        let report = aerobat_flat::scan(
+            reference,
+            t0,
+            t0 + duration,
+            duration / n,
+            &params,
+            envelope.as_ref(),
+        )
+        .map_err(|e| invalid("trajectory", e))?;
+        if let Some(e) = report.first_failure {
+            let hint = match e {
+                ReferenceError::HeadingUndefined { .. } => {
+                    "; the velocity heading needs a non-zero velocity off the thrust axis — use heading.kind = \"fixed\" or \"minimal-rotation\""
+                }
+                ReferenceError::FreeFall { .. } => {
+                    "; the thrust direction is undefined there (the reference accelerates as gravity does) — slow the trajectory down (trajectory.slowdown) or change it"
+                }
+                ReferenceError::NonFinite { .. } => "",
+            };
+            return Err(invalid(reference_error_path(&e), format!("{e}{hint}")));
+        }
+        if let Some(RotorReport {
+            first_violation: Some(v),
+            violating_samples,
+            ..
+        }) = report.rotors
+        {
+            let (key, bound, side) = if v.force > vehicle.rotor_force_max {
+                ("vehicle.rotor_force_max", vehicle.rotor_force_max, "above")
+            } else {
+                ("vehicle.rotor_force_min", vehicle.rotor_force_min, "below")
+            };
+            return Err(invalid(
+                key,
+                format!(
+                    "the reference needs rotor {} at {:.4} N at t = {:.4} s, {side} the limit {bound} N (at {violating_samples} of {} scanned instants); the rotors cannot fly it — slow the trajectory down (trajectory.slowdown) or change the limits",
+                    v.rotor + 1,
+                    v.force,
+                    v.t,
+                    report.samples
+                ),
+            ));
         }
         Ok(())
     }

@@ -411,3 +411,50 @@ fn physically_meaningless_values_are_refused_at_load() {
         rejects(name, &format!("{HOVER}{extra}"), field, words);
     }
 }
+
+/// A reference through free fall is refused by planning, naming the instant (it used to fly and
+/// fail later as "thrust axis antipodal"); so is one whose nominal rotor forces leave the limits.
+#[test]
+fn infeasible_references_are_refused_by_planning() {
+    let fixed_y = "[heading]\nkind = \"fixed\"\ndirection = [0, 1, 0]\n";
+    rejects(
+        "line-free-fall",
+        &format!(
+            "{fixed_y}[trajectory]\nkind = \"line\"\nstart = [0, 0, 10]\nend = [0, 0, 0]\nmove_duration = 0.5\n"
+        ),
+        "trajectory",
+        "free fall at t = ",
+    );
+    rejects(
+        "loop-one-g",
+        &format!("{fixed_y}[trajectory]\nkind = \"loop\"\ncentripetal_acceleration = 9.81\n"),
+        "trajectory",
+        "free fall at t = ",
+    );
+    rejects(
+        "loop-weak-rotors",
+        &format!(
+            "{fixed_y}[trajectory]\nkind = \"loop\"\n[vehicle]\nrotor_force_min = 0\nrotor_force_max = 3\n"
+        ),
+        "vehicle.rotor_force_max",
+        "the rotors cannot fly it",
+    );
+    // The same loop with rotors strong enough loads and plans.
+    let dir = tmp_dir("loop-strong-rotors");
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    let file = dir.join("loop.toml");
+    std::fs::write(
+        &file,
+        format!("duration = 0.5\n{fixed_y}[trajectory]\nkind = \"loop\"\n[vehicle]\nrotor_force_min = 0\nrotor_force_max = 10\n"),
+    )
+    .expect("scenario written");
+    let out = aerobat(&[
+        "fly",
+        file.to_str().unwrap(),
+        "--no-plots",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", out.stderr);
+    std::fs::remove_dir_all(&dir).ok();
+}

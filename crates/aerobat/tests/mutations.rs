@@ -243,8 +243,8 @@ fn exercise(index: usize, seed: u64, tally: &mut Tally) -> Result<(), TestCaseEr
 }
 
 #[test]
-fn ten_thousand_mutations_never_panic() {
-    let mut config = Config::with_cases(10_000);
+fn eleven_thousand_mutations_never_panic() {
+    let mut config = Config::with_cases(11_000);
     config.rng_seed = RngSeed::Fixed(20_240_807);
     config.failure_persistence = None;
     let mut runner = proptest::test_runner::TestRunner::new(config);
