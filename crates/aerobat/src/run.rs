@@ -365,6 +365,7 @@ impl Prepared {
             .map(|t| MotorLag::new(t).map_err(|e| invalid("vehicle.motor_time_constant", e)))
             .transpose()?;
         let wind = wind(&scenario.simulation.wind, sim.seed)?;
+        Self::check_wind(&scenario, &wind)?;
         let prepared = Self {
             scenario,
             controller,
@@ -456,6 +457,27 @@ impl Prepared {
                     report.samples
                 ),
             ));
+        }
+        Ok(())
+    }
+
+    /// The library's wind-without-drag check ([`QuadrotorParams::check_wind`]) on the scenario's
+    /// wind and on the campaign's wind spread: a wind acts through the body drag alone, so on a
+    /// drag-free vehicle it would silently give the calm-air flight. An error, as in the library
+    /// (`Quadrotor::try_with_wind`), naming the wind key.
+    fn check_wind(scenario: &Scenario, wind: &Wind) -> Result<(), ScenarioError> {
+        let params =
+            QuadrotorParams::from_spec(&scenario.vehicle).map_err(|e| invalid("vehicle", e))?;
+        let hint = "; set vehicle.drag (kg/s)";
+        params
+            .check_wind(wind)
+            .map_err(|e| invalid("simulation.wind", format!("{e}{hint}")))?;
+        if scenario.campaign.wind > 0.0 {
+            let spread = Wind::constant(Vector3::new(scenario.campaign.wind, 0.0, 0.0))
+                .map_err(|e| invalid("campaign.wind", e))?;
+            params
+                .check_wind(&spread)
+                .map_err(|e| invalid("campaign.wind", format!("{e}{hint}")))?;
         }
         Ok(())
     }

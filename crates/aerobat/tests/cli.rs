@@ -458,3 +458,37 @@ fn infeasible_references_are_refused_by_planning() {
     assert_eq!(out.status.code(), Some(0), "{}", out.stderr);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Wind acts through the body drag alone: a wind (or a campaign wind spread) on a drag-free
+/// vehicle is refused, naming the wind key, as the library's `Quadrotor::try_with_wind` does.
+#[test]
+fn wind_without_drag_is_refused() {
+    let wind = "[simulation.wind]\nkind = \"constant\"\nvelocity = [5, 0, 0]\n";
+    rejects(
+        "wind-no-drag",
+        &format!("{HOVER}{wind}"),
+        "simulation.wind",
+        "body drag",
+    );
+    rejects(
+        "campaign-wind-no-drag",
+        &format!("{HOVER}[campaign]\nwind = 2\n"),
+        "campaign.wind",
+        "body drag",
+    );
+    let dir = tmp_dir("wind-with-drag");
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    let file = dir.join("windy.toml");
+    std::fs::write(&file, format!("{HOVER}[vehicle]\ndrag = 0.1\n{wind}")).expect("written");
+    let out = aerobat(&[
+        "fly",
+        file.to_str().unwrap(),
+        "--no-plots",
+        "--duration",
+        "0.2",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", out.stderr);
+    std::fs::remove_dir_all(&dir).ok();
+}
