@@ -152,9 +152,16 @@ fn fly_prepared(
     if plots {
         files.extend(plot::write_run_plots(dir, &rows, &info)?);
         files.push(pose::write(dir, &scene())?);
+    } else {
+        // Pictures of a previous run into this folder would describe another flight.
+        for name in plot::RUN_PLOTS.iter().chain(&["pose.svg"]) {
+            remove_stale(&dir.join(name))?;
+        }
     }
     if replay {
         files.push(replay::write(dir, &scene())?);
+    } else {
+        remove_stale(&dir.join("replay.html"))?;
     }
     Ok((
         Flight {
@@ -216,6 +223,14 @@ pub fn fly(
         .filter(|_| duration / prepared.config.dt > PROGRESS_MIN_STEPS)
         .map(|p| -> output::RowProgress { Box::new(move |t| p(t - t0, duration)) });
     fly_prepared(&prepared, &dir, options.plots, progress, options.replay).map(|(flight, _)| flight)
+}
+
+/// Removes `path`, a picture left by an earlier run into the same folder, if it is there.
+fn remove_stale(path: &Path) -> Result<(), CommandError> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(OutputError::io(path, e).into()),
+        _ => Ok(()),
+    }
 }
 
 /// What `compare` produced.
@@ -685,7 +700,11 @@ pub fn list() -> String {
     let mut s =
         String::from("built-in scenarios (aerobat fly NAME; aerobat show NAME prints the file):\n");
     for b in &BUILTIN {
-        s.push_str(&format!("  {:<width$}  {}\n", b.name, b.summary));
+        // Generated from the file's values, so the line says what the file really flies.
+        let line = b
+            .scenario()
+            .map_or_else(|e| format!("(does not load: {e})"), |s| s.summary());
+        s.push_str(&format!("  {:<width$}  {line}\n", b.name));
     }
     s.push_str("\ncontrollers (--controller KIND):\n");
     for k in ControllerKind::ALL {

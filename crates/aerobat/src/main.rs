@@ -5,7 +5,7 @@
 //! Exit status (`EXIT_CODES`, shown by `--help`): 0 on success, 1 when the scenario, an option
 //! or an output is invalid (nothing half-done is written), 2 for a command-line usage error
 //! (clap), 3 when `fly` ran but the flight failed (its trace up to the failure and its summary
-//! are written), 130/143 when SIGINT/SIGTERM stopped a campaign (the finished runs are written).
+//! are written) or when every flight of `compare` / every run of `campaign` failed, 130/143 when SIGINT/SIGTERM stopped a campaign (the finished runs are written).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -24,7 +24,8 @@ Exit status:
   0    success (also when standard output is closed early, e.g. `aerobat list | head -1`)
   1    invalid scenario, option or output (a full disk or device, a busy output folder)
   2    command-line usage error
-  3    a flight failed (`fly`: its trace and summary up to the failure are written)
+  3    a flight failed (`fly`: its trace and summary up to the failure are written), or
+       every flight of `compare` or every run of `campaign` failed (all files written)
   130  `campaign` stopped by SIGINT (Ctrl-C): the finished runs and a summary marked
        \"interrupted\" are written
   143  `campaign` stopped by SIGTERM (as for 130)";
@@ -297,6 +298,14 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 c.dir.display(),
                 if replay { " replay.html," } else { "" }
             ))?;
+            if c.rows.iter().all(|r| r.status != "completed") {
+                warn(&format!(
+                    "error: every flight failed ({} controllers); see compare.csv in {}",
+                    c.rows.len(),
+                    c.dir.display()
+                ));
+                return Ok(ExitCode::from(3));
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::Campaign {
@@ -346,6 +355,14 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 return Ok(signals.exit_code());
             }
             printed?;
+            if summary.completed == 0 {
+                warn(&format!(
+                    "error: every run failed ({} runs); see runs.csv in {}",
+                    summary.runs,
+                    dir.display()
+                ));
+                return Ok(ExitCode::from(3));
+            }
             Ok(ExitCode::SUCCESS)
         }
     }

@@ -227,7 +227,11 @@ fn trajectory(shape: &Shape, slowdown: Option<f64>) -> Result<DynTrajectory, Sce
 /// Where a reference error points in the scenario file.
 fn reference_error_path(err: &ReferenceError) -> &'static str {
     match err {
-        ReferenceError::HeadingUndefined { .. } => "heading.kind",
+        ReferenceError::HeadingUndefined {
+            strategy: "velocity",
+            ..
+        } => "heading.kind",
+        ReferenceError::HeadingUndefined { .. } => "heading.direction",
         _ => "trajectory",
     }
 }
@@ -426,8 +430,14 @@ impl Prepared {
         .map_err(|e| invalid("trajectory", e))?;
         if let Some(e) = report.first_failure {
             let hint = match e {
-                ReferenceError::HeadingUndefined { .. } => {
+                ReferenceError::HeadingUndefined {
+                    strategy: "velocity",
+                    ..
+                } => {
                     "; the velocity heading needs a non-zero velocity off the thrust axis — use heading.kind = \"fixed\" or \"minimal-rotation\""
+                }
+                ReferenceError::HeadingUndefined { .. } => {
+                    "; the heading direction is parallel to the thrust axis there — choose a heading.direction off it (a horizontal one for a hover)"
                 }
                 ReferenceError::FreeFall { .. } => {
                     "; the thrust direction is undefined there (the reference accelerates as gravity does) — slow the trajectory down (trajectory.slowdown) or change it"

@@ -492,3 +492,118 @@ fn wind_without_drag_is_refused() {
     assert_eq!(out.status.code(), Some(0), "{}", out.stderr);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Issue 22's messages and statuses: all-failed compare/campaign exit 3, a vertical fixed heading
+/// blamed on heading.direction, gravity −1e308 on simulation.gravity in a short number, a file
+/// named `..toml` not writing a hidden folder, `--no-plots` removing stale pictures, and `list`
+/// describing each scenario from its values.
+#[test]
+fn messages_and_statuses_say_what_is_true() {
+    let dir = tmp_dir("all-failed");
+    let out = aerobat(&[
+        "compare",
+        "loop",
+        "--controllers",
+        "euler",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(3), "{}", out.stderr);
+    assert!(out.stderr.contains("every flight failed"), "{}", out.stderr);
+    assert!(dir.join("compare.csv").exists());
+    let out = aerobat(&[
+        "campaign",
+        "loop",
+        "-c",
+        "euler",
+        "--runs",
+        "2",
+        "--dt",
+        "0.004",
+        "--out",
+        dir.join("campaign").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(3), "{}", out.stderr);
+    assert!(out.stderr.contains("every run failed"), "{}", out.stderr);
+    std::fs::remove_dir_all(&dir).ok();
+
+    rejects(
+        "vertical-heading",
+        "[trajectory]\nkind = \"hover\"\n[heading]\nkind = \"fixed\"\ndirection = [0, 0, 1]\n",
+        "heading.direction",
+        "parallel to the thrust axis",
+    );
+    rejects(
+        "huge-gravity",
+        &format!("{HOVER}[simulation]\ngravity = [0, 0, -1e308]\n"),
+        "simulation.gravity",
+        "got 1e308 m/s²",
+    );
+    rejects(
+        "huge-mass-short",
+        &format!("{HOVER}[vehicle]\nmass = -1e308\n"),
+        "vehicle.mass",
+        "got -1e308",
+    );
+
+    // `..toml` is named "scenario", not ".", so its folder is not hidden.
+    let dots = tmp_dir("dots");
+    std::fs::create_dir_all(&dots).expect("scratch dir");
+    let file = dots.join("..toml");
+    std::fs::write(&file, HOVER).expect("written");
+    let out = aerobat(&[
+        "fly",
+        file.to_str().unwrap(),
+        "--no-plots",
+        "--duration",
+        "0.1",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", out.stderr);
+    let out_root = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("out");
+    assert!(
+        !out_root.join(".-dynamic").exists(),
+        "a hidden folder was written"
+    );
+    assert!(
+        out_root
+            .join("scenario-dynamic")
+            .join("summary.json")
+            .exists()
+    );
+    std::fs::remove_dir_all(&dots).ok();
+
+    // Pictures of an earlier run are removed by a --no-plots run into the same folder.
+    let stale = tmp_dir("stale-pictures");
+    let fly = |extra: &[&str]| {
+        let mut args = vec![
+            "fly",
+            "hover",
+            "--duration",
+            "0.2",
+            "--out",
+            stale.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let out = aerobat(&args);
+        assert_eq!(out.status.code(), Some(0), "{}", out.stderr);
+    };
+    fly(&["--replay"]);
+    assert!(stale.join("pose.svg").exists() && stale.join("error.svg").exists());
+    fly(&["--no-plots"]);
+    let left: Vec<_> = std::fs::read_dir(&stale)
+        .expect("folder")
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".svg") || n.ends_with(".html"))
+        .collect();
+    assert!(left.is_empty(), "stale pictures left: {left:?}");
+    std::fs::remove_dir_all(&stale).ok();
+
+    let list = aerobat(&["list"]).stdout;
+    let hover = list
+        .lines()
+        .find(|l| l.trim_start().starts_with("hover"))
+        .expect("hover listed");
+    assert!(hover.contains("1.225 m offset"), "{hover}");
+    assert!(!hover.contains("from a 1 m offset"), "{hover}");
+}

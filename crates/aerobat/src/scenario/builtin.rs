@@ -4,13 +4,12 @@
 
 use super::{Scenario, ScenarioError};
 
-/// A built-in scenario: its name, one line for `aerobat list`, and its TOML text.
+/// A built-in scenario: its name and its TOML text (`aerobat list` describes it from the
+/// values of the file, [`Scenario::summary`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Builtin {
     /// The name (`aerobat fly NAME`).
     pub name: &'static str,
-    /// One line.
-    pub summary: &'static str,
     /// The scenario file.
     pub toml: &'static str,
 }
@@ -33,37 +32,30 @@ impl Builtin {
 pub const BUILTIN: [Builtin; 7] = [
     Builtin {
         name: "paper",
-        summary: "Fig. 4 of the paper: curtate cycloid with a climb, d(0) = (1, 0.5, 0) m, δ(0) = 0.99π, slow poles (all −1.5)",
         toml: include_str!("../../scenarios/paper.toml"),
     },
     Builtin {
         name: "loop",
-        summary: "vertical loop of radius 1.5 m at 2 g: upside down at the top, d(0) = (1, 0.5, 0) m, δ(0) = 0.99π",
         toml: include_str!("../../scenarios/loop.toml"),
     },
     Builtin {
         name: "barrel-roll",
-        summary: "helix about the direction of travel at 2 g, upside down at the top of each roll",
         toml: include_str!("../../scenarios/barrel-roll.toml"),
     },
     Builtin {
         name: "figure-eight",
-        summary: "lemniscate of half-width 2 m at 1 m height, period 8 s, from a 0.5 m offset",
         toml: include_str!("../../scenarios/figure-eight.toml"),
     },
     Builtin {
         name: "waypoints",
-        summary: "minimum-snap through a 3-D course of 7 waypoints (v_max 2 m/s, a_max 2 m/s²)",
         toml: include_str!("../../scenarios/waypoints.toml"),
     },
     Builtin {
         name: "heading-flip",
-        summary: "hover with a heading error of 0.99π: the twist δ converges along its own ODE",
         toml: include_str!("../../scenarios/heading-flip.toml"),
     },
     Builtin {
         name: "hover",
-        summary: "hover at 1 m from a 1 m offset: the designed 4th-order step response",
         toml: include_str!("../../scenarios/hover.toml"),
     },
 ];

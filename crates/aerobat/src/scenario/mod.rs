@@ -339,7 +339,130 @@ pub struct Scenario {
     pub output: crate::view::OutputSpec,
 }
 
+/// `v` with at most three decimals, trailing zeros dropped (1.2247 → "1.225", 2.0 → "2").
+fn brief(v: f64) -> String {
+    let s = format!("{v:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+fn brief_vector(v: &Vector3<f64>) -> String {
+    format!("({}, {}, {})", brief(v.x), brief(v.y), brief(v.z))
+}
+
 impl Scenario {
+    /// One line generated from the values (what `aerobat list` prints): the trajectory with its
+    /// size and speed, and the initial error where there is one.
+    ///
+    /// # Example
+    /// ```
+    /// let s = aerobat::scenario::Scenario::resolve("hover")?;
+    /// assert!(s.summary().contains("1.225 m offset"), "{}", s.summary());
+    /// # Ok::<(), aerobat::scenario::ScenarioError>(())
+    /// ```
+    #[must_use]
+    pub fn summary(&self) -> String {
+        let g = self.simulation.gravity.norm();
+        let in_g = |a: f64| {
+            if g > 0.0 {
+                format!("{} g", brief(a / g))
+            } else {
+                format!("{} m/s²", brief(a))
+            }
+        };
+        let mut line = match &self.trajectory.shape {
+            Shape::Hover { position } => format!("hover at {} m", brief_vector(position)),
+            Shape::Line {
+                start,
+                end,
+                move_duration,
+                ..
+            } => format!(
+                "line from {} to {} m in {} s",
+                brief_vector(start),
+                brief_vector(end),
+                brief(*move_duration)
+            ),
+            Shape::Circle { radius, speed, .. } => {
+                format!(
+                    "circle of radius {} m at {} m/s",
+                    brief(*radius),
+                    brief(*speed)
+                )
+            }
+            Shape::Loop {
+                radius,
+                centripetal_acceleration,
+                ..
+            } => format!(
+                "vertical loop of radius {} m at {}",
+                brief(*radius),
+                in_g(*centripetal_acceleration)
+            ),
+            Shape::BarrelRoll {
+                radius,
+                forward_speed,
+                centripetal_acceleration,
+                ..
+            } => format!(
+                "barrel roll of radius {} m at {}, {} m/s forward",
+                brief(*radius),
+                in_g(*centripetal_acceleration),
+                brief(*forward_speed)
+            ),
+            Shape::FigureEight {
+                half_width, period, ..
+            } => format!(
+                "figure-eight of half-width {} m, period {} s",
+                brief(*half_width),
+                brief(*period)
+            ),
+            Shape::Cycloid {
+                rolling_radius,
+                tracing_radius,
+                period,
+                climb,
+                ..
+            } => format!(
+                "curtate cycloid (rolling radius {} m, tracing radius {} m, period {} s) climbing {} m",
+                brief(*rolling_radius),
+                brief(*tracing_radius),
+                brief(*period),
+                brief(*climb)
+            ),
+            Shape::Waypoints { points, closed, .. } => format!(
+                "minimum snap through {} waypoints{}",
+                points.len(),
+                if *closed { ", closed" } else { "" }
+            ),
+        };
+        if let Some(f) = self.trajectory.slowdown {
+            line.push_str(&format!(", {}x slower", brief(f)));
+        }
+        let e = &self.initial_error;
+        if e.position != Vector3::zeros() {
+            line.push_str(&format!(
+                ", from a {} m offset {}",
+                brief(e.position.norm()),
+                brief_vector(&e.position)
+            ));
+        }
+        if e.delta != 0.0 {
+            line.push_str(&format!(
+                ", δ(0) = {}π",
+                brief(e.delta / std::f64::consts::PI)
+            ));
+        }
+        if e.tilt != 0.0 {
+            line.push_str(&format!(", α(0) = {} rad", brief(e.tilt)));
+        }
+        line
+    }
+
     /// Parses and validates a scenario from TOML text.
     ///
     /// # Example
@@ -373,6 +496,7 @@ impl Scenario {
         let mut scenario = Self::from_toml_str(&src)?;
         if scenario.name == validate::DEFAULT_NAME
             && let Some(stem) = path.file_stem().and_then(|s| s.to_str())
+            && validate::is_name(stem)
         {
             scenario.name = stem.to_string();
         }

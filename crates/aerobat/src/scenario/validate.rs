@@ -43,7 +43,7 @@ fn finite(path: &str, v: f64) -> Result<f64> {
     if v.is_finite() {
         Ok(v)
     } else {
-        invalid(path, format!("must be a finite number, got {v}"))
+        invalid(path, format!("must be a finite number, got {}", short(v)))
     }
 }
 
@@ -52,7 +52,7 @@ fn positive(path: &str, v: f64) -> Result<f64> {
     if v > 0.0 {
         Ok(v)
     } else {
-        invalid(path, format!("must be positive, got {v}"))
+        invalid(path, format!("must be positive, got {}", short(v)))
     }
 }
 
@@ -61,9 +61,14 @@ fn non_negative(path: &str, v: f64) -> Result<f64> {
     if v >= 0.0 {
         Ok(v)
     } else {
-        invalid(path, format!("must not be negative, got {v}"))
+        invalid(path, format!("must not be negative, got {}", short(v)))
     }
 }
+
+/// The largest gravity a scenario may set, m/s² (about 100 g): beyond it the reference's
+/// r̈_R − g and the vehicle's weight leave the range where a flight means anything (gravity
+/// −1e308 overflowed in planning and was blamed on the trajectory).
+pub const MAX_GRAVITY: f64 = 1e3;
 
 /// The mass range a vehicle (or the controller's model) may have, kg: a milligram to a thousand
 /// tonnes. Beyond it the products the laws form (m·g, m·r⁽⁴⁾) leave double precision — mass
@@ -152,17 +157,21 @@ fn only(table: &str, kind: &str, present: &[(&'static str, bool)], allowed: &[&s
     Ok(())
 }
 
+/// Whether `n` may name a scenario (and so its output folder): non-empty, letters, digits, '-',
+/// '_' and '.', not starting with '.' (no hidden folder, no `..`).
+pub(crate) fn is_name(n: &str) -> bool {
+    !n.is_empty()
+        && n.chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+        && !n.starts_with('.')
+}
+
 /// Validates a parsed file.
 pub(crate) fn scenario(file: raw::ScenarioFile) -> Result<Scenario> {
     let name = match file.name {
         Some(n) => {
             let n = n.trim().to_string();
-            if n.is_empty()
-                || !n
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
-                || n.starts_with('.')
-            {
+            if !is_name(&n) {
                 return invalid(
                     "name",
                     format!(
@@ -798,7 +807,21 @@ fn simulation(s: raw::SimulationFile) -> Result<SimulationSpec> {
         }
     };
     let gravity = match s.gravity {
-        Some(g) => vector(&join(p, "gravity"), g.0)?,
+        Some(g) => {
+            let g = vector(&join(p, "gravity"), g.0)?;
+            // The largest component first: the norm of (0, 0, -1e308) overflows.
+            let size = if g.amax() > MAX_GRAVITY { g.amax() } else { g.norm() };
+            if !(size <= MAX_GRAVITY) {
+                return invalid(
+                    &join(p, "gravity"),
+                    format!(
+                        "|g| must be at most {MAX_GRAVITY} m/s² (about 100 g), got {} m/s²",
+                        short(size)
+                    ),
+                );
+            }
+            g
+        }
         None => standard_gravity(),
     };
     let command_delay = usize::try_from(s.command_delay.unwrap_or(0)).unwrap_or(usize::MAX);
