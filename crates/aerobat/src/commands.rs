@@ -58,6 +58,9 @@ pub struct FlyOptions {
     pub replay: bool,
     /// Write a trace larger than [`MAX_TRACE_BYTES`].
     pub force: bool,
+    /// Set (e.g. by a signal handler) to stop the flight after the current row: the trace so
+    /// far is kept and `summary.json` says `"status": "interrupted"`.
+    pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     /// Called with the simulated time since the start and the duration, s, as a flight of more
     /// than [`PROGRESS_MIN_STEPS`] steps goes (every [`output::PROGRESS_ROWS`] rows).
     pub progress: Option<Box<dyn Fn(f64, f64) + Send>>,
@@ -111,26 +114,49 @@ fn scene<'a>(p: &'a Prepared, tracks: Vec<Track<'a>>) -> Scene<'a> {
     )
 }
 
+/// What one flight into a folder draws and watches.
+struct RunOptions {
+    plots: bool,
+    replay: bool,
+    progress: Option<output::RowProgress>,
+    stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+}
+
 /// Runs `prepared` into `dir`: `trace.csv` streamed during the run, then `summary.json` and the
 /// plots. Returns the summary and the rows kept for plotting.
 fn fly_prepared(
     prepared: &Prepared,
     dir: &Path,
-    plots: bool,
-    progress: Option<output::RowProgress>,
-    replay: bool,
+    options: RunOptions,
 ) -> Result<(Flight, Vec<aerobat_sim::TraceRow>), CommandError> {
+    let RunOptions {
+        plots,
+        replay,
+        progress,
+        stop,
+    } = options;
     let _lock = output::lock_dir(dir)?;
     let csv = output::trace_writer(dir)?;
     let mut recorder = Recorder::new(Some(csv), expected_rows(prepared), output::PLOT_ROWS);
     if let Some(progress) = progress {
         recorder = recorder.with_progress(progress);
     }
+    if let Some(stop) = stop {
+        recorder = recorder.with_stop(stop);
+    }
     let start = Instant::now();
     let report = prepared.run(&mut recorder);
     let wall = start.elapsed().as_secs_f64();
-    let summary = Summary::new(prepared, &report, wall);
-    if let Some(aerobat_sim::SimError::Trace { message, .. }) = report.error() {
+    let mut summary = Summary::new(prepared, &report, wall);
+    if summary.interrupted
+        && let Some(last) = recorder.rows.last()
+    {
+        // The simulator's t_end is the start of the step whose row was the last written.
+        summary.t_end = last.t;
+    }
+    if let Some(aerobat_sim::SimError::Trace { message, .. }) = report.error()
+        && !output::is_interrupted(&report)
+    {
         return Err(OutputError::Io {
             path: dir.join("trace.csv").display().to_string(),
             message: message.clone(),
@@ -222,7 +248,13 @@ pub fn fly(
         .progress
         .filter(|_| duration / prepared.config.dt > PROGRESS_MIN_STEPS)
         .map(|p| -> output::RowProgress { Box::new(move |t| p(t - t0, duration)) });
-    fly_prepared(&prepared, &dir, options.plots, progress, options.replay).map(|(flight, _)| flight)
+    let run = RunOptions {
+        plots: options.plots,
+        replay: options.replay,
+        progress,
+        stop: options.stop,
+    };
+    fly_prepared(&prepared, &dir, run).map(|(flight, _)| flight)
 }
 
 /// Removes `path`, a picture left by an earlier run into the same folder, if it is there.
@@ -270,7 +302,13 @@ pub fn compare(
     let _lock = output::lock_dir(&dir)?;
     let mut traces = Vec::new();
     for p in &prepared {
-        let (flight, kept) = fly_prepared(p, &dir.join(p.controller.name()), true, None, false)?;
+        let run = RunOptions {
+            plots: true,
+            replay: false,
+            progress: None,
+            stop: None,
+        };
+        let (flight, kept) = fly_prepared(p, &dir.join(p.controller.name()), run)?;
         rows.push((p.controller, CompareRow::from_summary(&flight.summary)));
         traces.push((p.controller, kept, plot_info(p, &flight.summary)));
     }

@@ -5,7 +5,8 @@
 //! Exit status (`EXIT_CODES`, shown by `--help`): 0 on success, 1 when the scenario, an option
 //! or an output is invalid (nothing half-done is written), 2 for a command-line usage error
 //! (clap), 3 when `fly` ran but the flight failed (its trace up to the failure and its summary
-//! are written) or when every flight of `compare` / every run of `campaign` failed, 130/143 when SIGINT/SIGTERM stopped a campaign (the finished runs are written).
+//! are written) or when every flight of `compare` / every run of `campaign` failed, 130/143
+//! when SIGINT/SIGTERM stopped a flight or a campaign (what completed is written).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -26,9 +27,10 @@ Exit status:
   2    command-line usage error
   3    a flight failed (`fly`: its trace and summary up to the failure are written), or
        every flight of `compare` or every run of `campaign` failed (all files written)
-  130  `campaign` stopped by SIGINT (Ctrl-C): the finished runs and a summary marked
-       \"interrupted\" are written
-  143  `campaign` stopped by SIGTERM (as for 130)";
+  130  `fly` or `campaign` stopped by SIGINT (Ctrl-C): `fly` finishes the current row and
+       writes the trace so far, `campaign` the finished runs, with a summary marked
+       \"interrupted\"
+  143  `fly` or `campaign` stopped by SIGTERM (as for 130)";
 
 /// Quadrotor tracking on SO(3) with the moving-frame controllers of Konz & Rudolph.
 #[derive(Debug, Parser)]
@@ -127,7 +129,8 @@ fn load(scenario: &str) -> anyhow::Result<Scenario> {
 }
 
 /// SIGINT and SIGTERM as flags: the campaign polls `stop` between runs, finishes the runs under
-/// way, writes what completed and exits 130 (SIGINT) or 143 (SIGTERM). A second signal while
+/// way, writes what completed and exits 130 (SIGINT) or 143 (SIGTERM); `fly`'s recorder polls it
+/// after every row, so the flight stops after the current one with its trace and summary. A second signal while
 /// stopping ends the process at once with the same status.
 struct Signals {
     stop: Arc<AtomicBool>,
@@ -223,10 +226,12 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
             let ticker = bar.clone();
+            let signals = Signals::register()?;
             let options = commands::FlyOptions {
                 plots: !no_plots,
                 replay,
                 force,
+                stop: Some(Arc::clone(&signals.stop)),
                 progress: Some(Box::new(move |t: f64, duration: f64| {
                     ticker.set_position((1000.0 * t / duration).clamp(0.0, 1000.0) as u64);
                     ticker.set_message(format!("t = {t:.1} of {duration} s"));
@@ -250,6 +255,14 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 && !e.is::<StdoutClosed>()
             {
                 return Err(e);
+            }
+            if flight.summary.interrupted {
+                warn(&format!(
+                    "interrupted at t = {} s; the trace so far is in {} and summary.json says \"interrupted\"",
+                    flight.summary.t_end,
+                    flight.dir.join("trace.csv").display()
+                ));
+                return Ok(signals.exit_code());
             }
             if let Some(f) = &flight.summary.failure {
                 warn(&format!(

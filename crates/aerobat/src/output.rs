@@ -69,6 +69,7 @@ pub struct Recorder<W: Write> {
     seen: usize,
     pending: Option<TraceRow>,
     progress: Option<RowProgress>,
+    stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 impl<W: Write> core::fmt::Debug for Recorder<W> {
@@ -99,7 +100,17 @@ impl<W: Write> Recorder<W> {
             seen: 0,
             pending: None,
             progress: None,
+            stop: None,
         }
+    }
+
+    /// The same recorder, stopping the run after the row during which `stop` was set (e.g. by a
+    /// signal handler): that row is written, then `record` returns [`SimError::Trace`] of kind
+    /// [`std::io::ErrorKind::Interrupted`], which [`Summary::new`] reports as `"interrupted"`.
+    #[must_use]
+    pub fn with_stop(mut self, stop: std::sync::Arc<std::sync::atomic::AtomicBool>) -> Self {
+        self.stop = Some(stop);
+        self
     }
 
     /// The same recorder, calling `progress(t)` every [`PROGRESS_ROWS`] rows.
@@ -131,6 +142,17 @@ impl<W: Write> TraceSink for Recorder<W> {
             && self.seen.is_multiple_of(PROGRESS_ROWS)
         {
             progress(row.t);
+        }
+        if let Some(stop) = &self.stop
+            && stop.load(std::sync::atomic::Ordering::Relaxed)
+        {
+            if let Some(row) = self.pending.take() {
+                self.rows.push(row);
+            }
+            return Err(SimError::Trace {
+                kind: std::io::ErrorKind::Interrupted,
+                message: format!("stopped by a signal after the row at t = {} s", row.t),
+            });
         }
         Ok(())
     }
@@ -174,8 +196,12 @@ pub struct Summary {
     pub duration: f64,
     /// Sampled-data period, s (null = continuous-time feedback).
     pub control_period: Option<f64>,
-    /// "completed" or "failed".
+    /// "completed", "failed" or "interrupted" (stopped by SIGINT/SIGTERM: the metrics cover
+    /// the rows written).
     pub status: String,
+    /// Stopped by a signal before the end (`status` is then "interrupted").
+    #[serde(default)]
+    pub interrupted: bool,
     /// Where and why a failed run stopped (null when completed).
     pub failure: Option<Failure>,
     /// Time of the last row, s.
@@ -212,6 +238,18 @@ pub struct Summary {
     pub wall_time_s: f64,
 }
 
+/// Whether `report` ended because its recorder was stopped ([`Recorder::with_stop`]).
+#[must_use]
+pub fn is_interrupted(report: &RunReport) -> bool {
+    matches!(
+        report.error(),
+        Some(SimError::Trace {
+            kind: std::io::ErrorKind::Interrupted,
+            ..
+        })
+    )
+}
+
 /// A finite value or `None`.
 fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
@@ -223,7 +261,8 @@ impl Summary {
     pub fn new(prepared: &Prepared, report: &RunReport, wall_time_s: f64) -> Self {
         let m: Option<&Metrics> = report.metrics.as_ref();
         let get = |f: fn(&Metrics) -> f64| m.and_then(|m| finite(f(m)));
-        let failure = report.error().map(|e| Failure {
+        let interrupted = is_interrupted(report);
+        let failure = report.error().filter(|_| !interrupted).map(|e| Failure {
             t: e.t(),
             stage_t: e.stage_t(),
             cause: e.to_string(),
@@ -238,10 +277,13 @@ impl Summary {
             control_period: prepared.config.control_period,
             status: if report.is_completed() {
                 "completed"
+            } else if interrupted {
+                "interrupted"
             } else {
                 "failed"
             }
             .to_string(),
+            interrupted,
             failure,
             t_end: report.t_end,
             steps: report.steps,

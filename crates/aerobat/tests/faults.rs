@@ -336,3 +336,54 @@ fn a_trace_beyond_the_documented_size_needs_force() {
     let help = common::aerobat(&["fly", "--help"]).stdout;
     assert!(help.contains("--force"), "{help}");
 }
+
+#[test]
+fn a_signal_during_fly_keeps_the_trace_and_marks_the_summary() {
+    for (signal, code) in [("-INT", 130), ("-TERM", 143)] {
+        let dir = common::tmp_dir(&format!("fly-signal{signal}"));
+        let child = Command::new(BIN)
+            .args([
+                "fly",
+                "paper",
+                "--no-plots",
+                "--dt",
+                "1e-5",
+                "--out",
+                dir.to_str().unwrap(),
+            ])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("the aerobat binary runs");
+        // Wait until rows are being written, then signal.
+        let partial = dir.join(".trace.csv.partial");
+        let started = std::time::Instant::now();
+        while std::fs::metadata(&partial).map_or(0, |m| m.len()) < 200_000 {
+            assert!(started.elapsed().as_secs() < 60, "no rows written in 60 s");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        let status = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .expect("kill runs");
+        assert!(status.success());
+        let out = child.wait_with_output().expect("the flight ends");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{signal}: {stderr}");
+        assert!(stderr.contains("interrupted at t ="), "{stderr}");
+        assert!(!partial.exists(), "the partial trace is left behind");
+        let summary = common::read_summary(&dir);
+        assert_eq!(summary["status"], "interrupted", "{summary}");
+        assert_eq!(summary["interrupted"], true, "{summary}");
+        assert!(summary["failure"].is_null(), "{summary}");
+        let t_end = summary["t_end"].as_f64().expect("t_end");
+        assert!(t_end > 0.0 && t_end < 15.0, "{summary}");
+        let trace = common::Trace::read(&dir.join("trace.csv"));
+        let last_t = trace.get(trace.rows.len() - 1, "t");
+        assert!(
+            (last_t - t_end).abs() < 1e-9,
+            "trace ends at {last_t}, summary at {t_end}"
+        );
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}

@@ -810,7 +810,11 @@ fn simulation(s: raw::SimulationFile) -> Result<SimulationSpec> {
         Some(g) => {
             let g = vector(&join(p, "gravity"), g.0)?;
             // The largest component first: the norm of (0, 0, -1e308) overflows.
-            let size = if g.amax() > MAX_GRAVITY { g.amax() } else { g.norm() };
+            let size = if g.amax() > MAX_GRAVITY {
+                g.amax()
+            } else {
+                g.norm()
+            };
             if !(size <= MAX_GRAVITY) {
                 return invalid(
                     &join(p, "gravity"),
