@@ -52,6 +52,7 @@ pub mod baselines;
 mod dynamic;
 mod error;
 mod gains;
+mod integral;
 mod inversion;
 mod law;
 mod quasi_static;
@@ -60,9 +61,9 @@ mod thresholds;
 pub use baselines::{
     BaselineThresholds, BrescianiniController, BrescianiniGains, DEFAULT_ATTITUDE_POLE,
     DEFAULT_GIMBAL_LOCK_THRESHOLD, DEFAULT_HEADING_THRESHOLD, DEFAULT_HORIZONTAL_THRESHOLD,
-    EulerCascade, EulerFeedforward, EulerGains, InertialQuasiStatic, LeeAttitude, LeeController,
-    LeeDesired, LeeGains, MellingerController, MellingerGains, MellingerIntegral, MellingerState,
-    mellinger_attitude_error, tilt_prioritized_split,
+    EulerCascade, EulerFeedforward, EulerGains, InertialQuasiStatic, IntegralLee, LeeAttitude,
+    LeeController, LeeDesired, LeeGains, MellingerController, MellingerGains, MellingerIntegral,
+    MellingerState, mellinger_attitude_error, tilt_prioritized_split,
 };
 pub use dynamic::{DynamicFeedback, InitialThrust};
 pub use error::ControlDesignError;
@@ -70,8 +71,16 @@ pub use gains::{
     DEFAULT_POLE, DynamicGains, MIN_POLE_DECAY_RATE, Pole, QuasiStaticGains, ScalarGains,
     characteristic_polynomial,
 };
+pub use integral::{
+    AntiWindup, DEFAULT_ESTIMATOR_POLE, Estimator, EstimatorKind, IntegralDynamicFeedback,
+    IntegralDynamicGains, IntegralGains, IntegralQuasiStaticFeedback, IntegralQuasiStaticGains,
+    IntegralState,
+};
 pub use inversion::{AttitudeError, Inversion, invert, torque_for};
-pub use law::{BuiltLaw, ControllerConfig, ControllerConfigError, ControllerKind, Law, LawVisitor};
+pub use law::{
+    BuiltLaw, ControllerConfig, ControllerConfigError, ControllerKind, EstimatorConfig, Law,
+    LawVisitor,
+};
 pub use quasi_static::QuasiStaticFeedback;
 pub use thresholds::{
     DEFAULT_ANTIPODAL_THRESHOLD, DEFAULT_FREE_FALL_THRESHOLD, DEFAULT_ORTHOGONAL_THRESHOLD,

@@ -85,6 +85,21 @@ pub struct Diagnostics {
     pub position_error_reference: Vector3<f64>,
 }
 
+/// The integral and estimator states of a law that has them (the integral variants of the
+/// moving-frame laws), for traces and summaries; see [`Controller::integral_report`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IntegralReport {
+    /// ∫d dt (world coordinates) or ∫d̄ dt (reference coordinates, the quasi-static law), m·s;
+    /// 0 on axes without an integral.
+    pub position_integral: Vector3<f64>,
+    /// ∫δ dt, rad·s (0 without).
+    pub twist_integral: f64,
+    /// The estimated thrust scale k̂ (1 without an estimator).
+    pub thrust_scale: f64,
+    /// The estimated additive acceleration â, world coordinates, m/s² (0 without).
+    pub disturbance_world: Vector3<f64>,
+}
+
 /// One controller evaluation: the wrench command, the derivative of the controller's own state,
 /// and diagnostics.
 #[derive(Debug, Clone)]
@@ -117,6 +132,10 @@ pub trait Controller {
     /// margin, or of [`Diagnostics::free_fall_margin`] (always watched: its sign is the thrust's),
     /// as that crossing instead of flying through a point where the law is undefined.
     fn signed_singular_set(&self) -> Option<Singularity> {
+        None
+    }
+    /// The integral and estimator states in `z`, for laws that have them (default `None`).
+    fn integral_report(&self, _z: &Self::State) -> Option<IntegralReport> {
         None
     }
     /// What [`Diagnostics::singularity_margin`] measures, in one line for people (e.g.
@@ -157,6 +176,9 @@ impl<C: Controller + ?Sized> Controller for &C {
     }
     fn signed_singular_set(&self) -> Option<Singularity> {
         (**self).signed_singular_set()
+    }
+    fn integral_report(&self, z: &Self::State) -> Option<IntegralReport> {
+        (**self).integral_report(z)
     }
     fn singularity_margin_meaning(&self) -> &'static str {
         (**self).singularity_margin_meaning()

@@ -136,7 +136,7 @@ fn fly_prepared(
         stop,
     } = options;
     let _lock = output::lock_dir(dir)?;
-    let csv = output::trace_writer(dir)?;
+    let csv = output::trace_writer(dir, prepared.law.has_integral_states())?;
     let mut recorder = Recorder::new(Some(csv), expected_rows(prepared), output::PLOT_ROWS);
     if let Some(progress) = progress {
         recorder = recorder.with_progress(progress);

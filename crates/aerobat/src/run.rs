@@ -594,6 +594,7 @@ impl Prepared {
             steps: 0,
             metrics: None,
             final_rigid_body: self.initial_state,
+            final_integral: None,
         }
     }
 
@@ -662,6 +663,7 @@ fn simulate<P: Plant, C: Controller, S: TraceSink + ?Sized>(
             steps: 0,
             metrics: None,
             final_rigid_body: *x0,
+            final_integral: None,
         },
     }
 }

@@ -29,10 +29,15 @@ impl Builtin {
 }
 
 /// Every built-in scenario, in the order `aerobat list` shows them.
-pub const BUILTIN: [Builtin; 7] = [
+pub const BUILTIN: [Builtin; 8] = [
     Builtin {
         name: "paper",
         toml: include_str!("../../scenarios/paper.toml"),
+    },
+    Builtin {
+        name: "paper-integral",
+        summary: "the paper's scenario with integral action (5 position, 3 δ poles) and the thrust-scale estimate",
+        toml: include_str!("../../scenarios/paper-integral.toml"),
     },
     Builtin {
         name: "loop",

@@ -18,7 +18,7 @@ const HOVER_FIXED: &str = "[trajectory]\nkind = \"hover\"\n[heading]\nkind = \"f
 
 #[test]
 fn every_builtin_loads_with_its_own_name() {
-    assert_eq!(BUILTIN.len(), 7);
+    assert_eq!(BUILTIN.len(), 8);
     for b in &BUILTIN {
         let s = b.scenario().unwrap_or_else(|e| panic!("{}: {e}", b.name));
         assert_eq!(s.name, b.name);
@@ -119,7 +119,7 @@ fn bad_files_name_the_key() {
         (
             "[controller]\nposition_poles = [-1, -1, -1]\n",
             "controller.position_poles",
-            "needs 4 poles",
+            "takes 4 poles, or 5",
         ),
         (
             "[controller]\ndelta_poles = [-1, 1]\n",
@@ -230,7 +230,10 @@ fn syntax_errors_give_line_and_column() {
 #[test]
 fn resolve_rejects_unknown_names_listing_the_builtins() {
     let err = Scenario::resolve("no-such-scenario").unwrap_err();
-    assert!(err.to_string().contains("paper, loop"), "{err}");
+    assert!(
+        err.to_string().contains("paper, paper-integral, loop"),
+        "{err}"
+    );
 }
 
 #[test]
