@@ -36,7 +36,6 @@ pub const BUILTIN: [Builtin; 8] = [
     },
     Builtin {
         name: "paper-integral",
-        summary: "the paper's scenario with integral action (5 position, 3 δ poles) and the thrust-scale estimate",
         toml: include_str!("../../scenarios/paper-integral.toml"),
     },
     Builtin {
