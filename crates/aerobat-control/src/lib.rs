@@ -73,7 +73,8 @@ pub use baselines::{
 pub use dynamic::{DynamicFeedback, InitialThrust};
 pub use error::ControlDesignError;
 pub use gains::{
-    DEFAULT_POLE, DynamicGains, Pole, QuasiStaticGains, ScalarGains, characteristic_polynomial,
+    DEFAULT_POLE, DynamicGains, MIN_POLE_DECAY_RATE, Pole, QuasiStaticGains, ScalarGains,
+    characteristic_polynomial,
 };
 pub use integral::{
     AntiWindup, DEFAULT_ESTIMATOR_POLE, Estimator, EstimatorKind, IntegralDynamicFeedback,

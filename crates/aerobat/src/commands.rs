@@ -58,6 +58,9 @@ pub struct FlyOptions {
     pub replay: bool,
     /// Write a trace larger than [`MAX_TRACE_BYTES`].
     pub force: bool,
+    /// Set (e.g. by a signal handler) to stop the flight after the current row: the trace so
+    /// far is kept and `summary.json` says `"status": "interrupted"`.
+    pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     /// Called with the simulated time since the start and the duration, s, as a flight of more
     /// than [`PROGRESS_MIN_STEPS`] steps goes (every [`output::PROGRESS_ROWS`] rows).
     pub progress: Option<Box<dyn Fn(f64, f64) + Send>>,
@@ -111,26 +114,49 @@ fn scene<'a>(p: &'a Prepared, tracks: Vec<Track<'a>>) -> Scene<'a> {
     )
 }
 
+/// What one flight into a folder draws and watches.
+struct RunOptions {
+    plots: bool,
+    replay: bool,
+    progress: Option<output::RowProgress>,
+    stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+}
+
 /// Runs `prepared` into `dir`: `trace.csv` streamed during the run, then `summary.json` and the
 /// plots. Returns the summary and the rows kept for plotting.
 fn fly_prepared(
     prepared: &Prepared,
     dir: &Path,
-    plots: bool,
-    progress: Option<output::RowProgress>,
-    replay: bool,
+    options: RunOptions,
 ) -> Result<(Flight, Vec<aerobat_sim::TraceRow>), CommandError> {
+    let RunOptions {
+        plots,
+        replay,
+        progress,
+        stop,
+    } = options;
     let _lock = output::lock_dir(dir)?;
     let csv = output::trace_writer(dir, prepared.law.has_integral_states())?;
     let mut recorder = Recorder::new(Some(csv), expected_rows(prepared), output::PLOT_ROWS);
     if let Some(progress) = progress {
         recorder = recorder.with_progress(progress);
     }
+    if let Some(stop) = stop {
+        recorder = recorder.with_stop(stop);
+    }
     let start = Instant::now();
     let report = prepared.run(&mut recorder);
     let wall = start.elapsed().as_secs_f64();
-    let summary = Summary::new(prepared, &report, wall);
-    if let Some(aerobat_sim::SimError::Trace { message, .. }) = report.error() {
+    let mut summary = Summary::new(prepared, &report, wall);
+    if summary.interrupted
+        && let Some(last) = recorder.rows.last()
+    {
+        // The simulator's t_end is the start of the step whose row was the last written.
+        summary.t_end = last.t;
+    }
+    if let Some(aerobat_sim::SimError::Trace { message, .. }) = report.error()
+        && !output::is_interrupted(&report)
+    {
         return Err(OutputError::Io {
             path: dir.join("trace.csv").display().to_string(),
             message: message.clone(),
@@ -152,9 +178,16 @@ fn fly_prepared(
     if plots {
         files.extend(plot::write_run_plots(dir, &rows, &info)?);
         files.push(pose::write(dir, &scene())?);
+    } else {
+        // Pictures of a previous run into this folder would describe another flight.
+        for name in plot::RUN_PLOTS.iter().chain(&["pose.svg"]) {
+            remove_stale(&dir.join(name))?;
+        }
     }
     if replay {
         files.push(replay::write(dir, &scene())?);
+    } else {
+        remove_stale(&dir.join("replay.html"))?;
     }
     Ok((
         Flight {
@@ -215,7 +248,21 @@ pub fn fly(
         .progress
         .filter(|_| duration / prepared.config.dt > PROGRESS_MIN_STEPS)
         .map(|p| -> output::RowProgress { Box::new(move |t| p(t - t0, duration)) });
-    fly_prepared(&prepared, &dir, options.plots, progress, options.replay).map(|(flight, _)| flight)
+    let run = RunOptions {
+        plots: options.plots,
+        replay: options.replay,
+        progress,
+        stop: options.stop,
+    };
+    fly_prepared(&prepared, &dir, run).map(|(flight, _)| flight)
+}
+
+/// Removes `path`, a picture left by an earlier run into the same folder, if it is there.
+fn remove_stale(path: &Path) -> Result<(), CommandError> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(OutputError::io(path, e).into()),
+        _ => Ok(()),
+    }
 }
 
 /// What `compare` produced.
@@ -255,7 +302,13 @@ pub fn compare(
     let _lock = output::lock_dir(&dir)?;
     let mut traces = Vec::new();
     for p in &prepared {
-        let (flight, kept) = fly_prepared(p, &dir.join(p.controller.name()), true, None, false)?;
+        let run = RunOptions {
+            plots: true,
+            replay: false,
+            progress: None,
+            stop: None,
+        };
+        let (flight, kept) = fly_prepared(p, &dir.join(p.controller.name()), run)?;
         rows.push((p.controller, CompareRow::from_summary(&flight.summary)));
         traces.push((p.controller, kept, plot_info(p, &flight.summary)));
     }
@@ -685,7 +738,11 @@ pub fn list() -> String {
     let mut s =
         String::from("built-in scenarios (aerobat fly NAME; aerobat show NAME prints the file):\n");
     for b in &BUILTIN {
-        s.push_str(&format!("  {:<width$}  {}\n", b.name, b.summary));
+        // Generated from the file's values, so the line says what the file really flies.
+        let line = b
+            .scenario()
+            .map_or_else(|e| format!("(does not load: {e})"), |s| s.summary());
+        s.push_str(&format!("  {:<width$}  {line}\n", b.name));
     }
     s.push_str("\ncontrollers (--controller KIND):\n");
     for k in ControllerKind::ALL {

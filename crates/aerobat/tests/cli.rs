@@ -399,3 +399,266 @@ fn campaign_is_reproducible_and_thread_count_independent() {
     assert_eq!(s1["completed"], s2["completed"]);
     assert!(s1["max_position_error"]["p50"].is_number(), "{s1}");
 }
+
+#[test]
+fn vectors_longer_than_three_are_refused_with_their_length() {
+    for (name, extra, field) in [
+        (
+            "position-4",
+            "[initial_error]\nposition = [1, 2, 3, 4]\n",
+            "initial_error.position",
+        ),
+        (
+            "gravity-4",
+            "[simulation]\ngravity = [0, 0, -9.81, 0]\n",
+            "simulation.gravity",
+        ),
+    ] {
+        rejects(
+            name,
+            &format!("{HOVER}{extra}"),
+            field,
+            "found 4 element(s)",
+        );
+    }
+    rejects(
+        "waypoint-6",
+        "[heading]\nkind = \"fixed\"\n[trajectory]\nkind = \"waypoints\"\npoints = [[0, 0, 1], [1, 2, 3, 4, 5, 6]]\n",
+        "trajectory.points[1]",
+        "found 6 element(s)",
+    );
+}
+
+#[test]
+fn physically_meaningless_values_are_refused_at_load() {
+    for (name, extra, field, words) in [
+        (
+            "fmax-negative",
+            "[vehicle]\nrotor_force_max = -1\n",
+            "vehicle.rotor_force_max",
+            "positive",
+        ),
+        (
+            "too-weak",
+            "[vehicle]\nrotor_force_min = 0\nrotor_force_max = 1\n",
+            "vehicle.rotor_force_max",
+            "cannot hover",
+        ),
+        (
+            "mass-subnormal",
+            "[vehicle]\nmass = 5e-324\n",
+            "vehicle.mass",
+            "between",
+        ),
+        (
+            "mass-huge",
+            "[vehicle]\nmass = 1e308\n",
+            "vehicle.mass",
+            "between",
+        ),
+        (
+            "pole-subnormal",
+            "[controller]\nposition_poles = [-5e-324, -1, -1, -1]\n",
+            "controller.position_poles[0]",
+            "1e-6",
+        ),
+    ] {
+        rejects(name, &format!("{HOVER}{extra}"), field, words);
+    }
+}
+
+/// A reference through free fall is refused by planning, naming the instant (it used to fly and
+/// fail later as "thrust axis antipodal"); so is one whose nominal rotor forces leave the limits.
+#[test]
+fn infeasible_references_are_refused_by_planning() {
+    let fixed_y = "[heading]\nkind = \"fixed\"\ndirection = [0, 1, 0]\n";
+    rejects(
+        "line-free-fall",
+        &format!(
+            "{fixed_y}[trajectory]\nkind = \"line\"\nstart = [0, 0, 10]\nend = [0, 0, 0]\nmove_duration = 0.5\n"
+        ),
+        "trajectory",
+        "free fall at t = ",
+    );
+    rejects(
+        "loop-one-g",
+        &format!("{fixed_y}[trajectory]\nkind = \"loop\"\ncentripetal_acceleration = 9.81\n"),
+        "trajectory",
+        "free fall at t = ",
+    );
+    rejects(
+        "loop-weak-rotors",
+        &format!(
+            "{fixed_y}[trajectory]\nkind = \"loop\"\n[vehicle]\nrotor_force_min = 0\nrotor_force_max = 3\n"
+        ),
+        "vehicle.rotor_force_max",
+        "the rotors cannot fly it",
+    );
+    // The same loop with rotors strong enough loads and plans.
+    let dir = tmp_dir("loop-strong-rotors");
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    let file = dir.join("loop.toml");
+    std::fs::write(
+        &file,
+        format!("duration = 0.5\n{fixed_y}[trajectory]\nkind = \"loop\"\n[vehicle]\nrotor_force_min = 0\nrotor_force_max = 10\n"),
+    )
+    .expect("scenario written");
+    let out = aerobat(&[
+        "fly",
+        file.to_str().unwrap(),
+        "--no-plots",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", out.stderr);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Wind acts through the body drag alone: a wind (or a campaign wind spread) on a drag-free
+/// vehicle is refused, naming the wind key, as the library's `Quadrotor::try_with_wind` does.
+#[test]
+fn wind_without_drag_is_refused() {
+    let wind = "[simulation.wind]\nkind = \"constant\"\nvelocity = [5, 0, 0]\n";
+    rejects(
+        "wind-no-drag",
+        &format!("{HOVER}{wind}"),
+        "simulation.wind",
+        "body drag",
+    );
+    rejects(
+        "campaign-wind-no-drag",
+        &format!("{HOVER}[campaign]\nwind = 2\n"),
+        "campaign.wind",
+        "body drag",
+    );
+    let dir = tmp_dir("wind-with-drag");
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    let file = dir.join("windy.toml");
+    std::fs::write(&file, format!("{HOVER}[vehicle]\ndrag = 0.1\n{wind}")).expect("written");
+    let out = aerobat(&[
+        "fly",
+        file.to_str().unwrap(),
+        "--no-plots",
+        "--duration",
+        "0.2",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", out.stderr);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Issue 22's messages and statuses: all-failed compare/campaign exit 3, a vertical fixed heading
+/// blamed on heading.direction, gravity −1e308 on simulation.gravity in a short number, a file
+/// named `..toml` not writing a hidden folder, `--no-plots` removing stale pictures, and `list`
+/// describing each scenario from its values.
+#[test]
+fn messages_and_statuses_say_what_is_true() {
+    let dir = tmp_dir("all-failed");
+    let out = aerobat(&[
+        "compare",
+        "loop",
+        "--controllers",
+        "euler",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(3), "{}", out.stderr);
+    assert!(out.stderr.contains("every flight failed"), "{}", out.stderr);
+    assert!(dir.join("compare.csv").exists());
+    let out = aerobat(&[
+        "campaign",
+        "loop",
+        "-c",
+        "euler",
+        "--runs",
+        "2",
+        "--dt",
+        "0.004",
+        "--out",
+        dir.join("campaign").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(3), "{}", out.stderr);
+    assert!(out.stderr.contains("every run failed"), "{}", out.stderr);
+    std::fs::remove_dir_all(&dir).ok();
+
+    rejects(
+        "vertical-heading",
+        "[trajectory]\nkind = \"hover\"\n[heading]\nkind = \"fixed\"\ndirection = [0, 0, 1]\n",
+        "heading.direction",
+        "parallel to the thrust axis",
+    );
+    rejects(
+        "huge-gravity",
+        &format!("{HOVER}[simulation]\ngravity = [0, 0, -1e308]\n"),
+        "simulation.gravity",
+        "got 1e308 m/s²",
+    );
+    rejects(
+        "huge-mass-short",
+        &format!("{HOVER}[vehicle]\nmass = -1e308\n"),
+        "vehicle.mass",
+        "got -1e308",
+    );
+
+    // `..toml` is named "scenario", not ".", so its folder is not hidden.
+    let dots = tmp_dir("dots");
+    std::fs::create_dir_all(&dots).expect("scratch dir");
+    let file = dots.join("..toml");
+    std::fs::write(&file, HOVER).expect("written");
+    let out = aerobat(&[
+        "fly",
+        file.to_str().unwrap(),
+        "--no-plots",
+        "--duration",
+        "0.1",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", out.stderr);
+    let out_root = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("out");
+    assert!(
+        !out_root.join(".-dynamic").exists(),
+        "a hidden folder was written"
+    );
+    assert!(
+        out_root
+            .join("scenario-dynamic")
+            .join("summary.json")
+            .exists()
+    );
+    std::fs::remove_dir_all(&dots).ok();
+
+    // Pictures of an earlier run are removed by a --no-plots run into the same folder.
+    let stale = tmp_dir("stale-pictures");
+    let fly = |extra: &[&str]| {
+        let mut args = vec![
+            "fly",
+            "hover",
+            "--duration",
+            "0.2",
+            "--out",
+            stale.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let out = aerobat(&args);
+        assert_eq!(out.status.code(), Some(0), "{}", out.stderr);
+    };
+    fly(&["--replay"]);
+    assert!(stale.join("pose.svg").exists() && stale.join("error.svg").exists());
+    fly(&["--no-plots"]);
+    let left: Vec<_> = std::fs::read_dir(&stale)
+        .expect("folder")
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".svg") || n.ends_with(".html"))
+        .collect();
+    assert!(left.is_empty(), "stale pictures left: {left:?}");
+    std::fs::remove_dir_all(&stale).ok();
+
+    let list = aerobat(&["list"]).stdout;
+    let hover = list
+        .lines()
+        .find(|l| l.trim_start().starts_with("hover"))
+        .expect("hover listed");
+    assert!(hover.contains("1.225 m offset"), "{hover}");
+    assert!(!hover.contains("from a 1 m offset"), "{hover}");
+}

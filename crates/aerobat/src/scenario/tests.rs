@@ -14,6 +14,7 @@ fn error_of(src: &str) -> ScenarioError {
 }
 
 const HOVER: &str = "[trajectory]\nkind = \"hover\"\n";
+const HOVER_FIXED: &str = "[trajectory]\nkind = \"hover\"\n[heading]\nkind = \"fixed\"\n";
 
 #[test]
 fn every_builtin_loads_with_its_own_name() {
@@ -269,4 +270,127 @@ fn humanize_rewrites_serde_messages() {
         humanize("invalid length 2, expected an array of length 3"),
         "expected an array of 3 numbers [x, y, z], found 2 element(s)"
     );
+}
+
+/// Every 3-vector key refuses a list of 4 (and of 2) entries, naming the key and the length,
+/// instead of cutting it to three.
+#[test]
+fn every_three_vector_refuses_other_lengths() {
+    let keys = [
+        ("[trajectory]\nkind = \"hover\"\n", "position", "trajectory"),
+        (
+            "[trajectory]\nkind = \"line\"\nend = [0, 0, 1]\n",
+            "start",
+            "trajectory",
+        ),
+        (
+            "[trajectory]\nkind = \"line\"\nstart = [0, 0, 1]\n",
+            "end",
+            "trajectory",
+        ),
+        ("[trajectory]\nkind = \"circle\"\n", "center", "trajectory"),
+        ("[trajectory]\nkind = \"circle\"\n", "normal", "trajectory"),
+        (
+            "[trajectory]\nkind = \"barrel-roll\"\n",
+            "axis_point",
+            "trajectory",
+        ),
+        (
+            "[trajectory]\nkind = \"barrel-roll\"\n",
+            "direction",
+            "trajectory",
+        ),
+        ("[trajectory]\nkind = \"cycloid\"\n", "origin", "trajectory"),
+        (HOVER_FIXED, "direction", "heading"),
+        (HOVER_FIXED, "position", "initial_error"),
+        (HOVER_FIXED, "velocity", "initial_error"),
+        (HOVER_FIXED, "tilt_axis", "initial_error"),
+        (HOVER_FIXED, "omega", "initial_error"),
+        (HOVER_FIXED, "gravity", "simulation"),
+        (HOVER_FIXED, "velocity", "simulation.wind"),
+        (HOVER_FIXED, "amplitude", "simulation.wind"),
+    ];
+    for (base, key, table) in keys {
+        for (list, len) in [("[1, 0, 0, 4]", 4), ("[1, 0]", 2)] {
+            let src = if table == "trajectory" {
+                format!("{base}{key} = {list}\n[heading]\nkind = \"fixed\"\n")
+            } else if table == "heading" {
+                format!("{base}{key} = {list}\n")
+            } else {
+                format!("{base}[{table}]\n{key} = {list}\n")
+            };
+            let err = error_of(&src);
+            let path = format!("{table}.{key}");
+            assert_eq!(err.path(), Some(path.as_str()), "{src:?} gave {err}");
+            assert!(
+                err.to_string()
+                    .contains(&format!("3 numbers [x, y, z], found {len} element(s)")),
+                "{src:?} gave {err}"
+            );
+        }
+    }
+    let err =
+        error_of("[trajectory]\nkind = \"waypoints\"\npoints = [[0, 0, 1], [1, 0, 1, 0, 0, 0]]\n");
+    assert_eq!(err.path(), Some("trajectory.points[1]"), "{err}");
+    assert!(err.to_string().contains("found 6 element(s)"), "{err}");
+}
+
+/// Physically meaningless vehicles and poles are refused at load time, naming the key and why.
+#[test]
+fn meaningless_vehicles_and_poles_are_refused() {
+    let cases: &[(&str, &str, &str)] = &[
+        (
+            "[vehicle]\nrotor_force_max = -1\n",
+            "vehicle.rotor_force_max",
+            "must be positive",
+        ),
+        (
+            "[vehicle]\nrotor_force_max = 0\nrotor_force_min = -1\n",
+            "vehicle.rotor_force_max",
+            "must be positive",
+        ),
+        (
+            "[vehicle]\nrotor_force_max = 1\n",
+            "vehicle.rotor_force_max",
+            "cannot hover",
+        ),
+        (
+            "[vehicle]\nrotor_force_max = 1.962\nrotor_force_min = 0\n",
+            "vehicle.rotor_force_max",
+            "cannot hover",
+        ),
+        (
+            "[vehicle]\nrotor_force_min = 2.5\nrotor_force_max = 5\n",
+            "vehicle.rotor_force_min",
+            "cannot hover",
+        ),
+        (
+            "[vehicle]\nmass = 5e-324\n",
+            "vehicle.mass",
+            "between 1e-6 and 1e6 kg, got 5e-324",
+        ),
+        ("[vehicle]\nmass = 1e308\n", "vehicle.mass", "got 1e308 kg"),
+        ("[model]\nmass = 1e308\n", "model.mass", "between"),
+        (
+            "[controller]\nposition_poles = [-5e-324, -1, -1, -1]\n",
+            "controller.position_poles[0]",
+            "at least at 1e-6 rad/s",
+        ),
+        (
+            "[controller]\ndelta_poles = [{ re = -5e-324, im = 1 }]\n",
+            "controller.delta_poles[0]",
+            "real part -5e-324",
+        ),
+    ];
+    for (extra, path, words) in cases {
+        let err = error_of(&format!("{HOVER_FIXED}{extra}"));
+        assert_eq!(err.path(), Some(*path), "{extra:?} gave {err}");
+        assert!(err.to_string().contains(words), "{extra:?} gave {err}");
+        assert!(err.to_string().len() < 300, "{err}");
+    }
+    // Rotors that can just hold more than the weight load (m·g/4 = 1.962 N).
+    Scenario::from_toml_str(&format!(
+        "{HOVER_FIXED}[vehicle]\nrotor_force_min = 0\nrotor_force_max = 1.97\n"
+    ))
+    .expect("rotors above the hover force load");
 }

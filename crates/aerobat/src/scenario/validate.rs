@@ -29,11 +29,21 @@ fn invalid<T>(path: &str, reason: impl Into<String>) -> Result<T> {
     Err(ScenarioError::invalid(path, reason))
 }
 
+/// `v` for a message: plain decimals for ordinary magnitudes, `{:e}` for the rest, so that
+/// 1e308 or 5e-324 do not print as 300 digits.
+pub(crate) fn short(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e6).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 fn finite(path: &str, v: f64) -> Result<f64> {
     if v.is_finite() {
         Ok(v)
     } else {
-        invalid(path, format!("must be a finite number, got {v}"))
+        invalid(path, format!("must be a finite number, got {}", short(v)))
     }
 }
 
@@ -42,7 +52,7 @@ fn positive(path: &str, v: f64) -> Result<f64> {
     if v > 0.0 {
         Ok(v)
     } else {
-        invalid(path, format!("must be positive, got {v}"))
+        invalid(path, format!("must be positive, got {}", short(v)))
     }
 }
 
@@ -51,18 +61,71 @@ fn non_negative(path: &str, v: f64) -> Result<f64> {
     if v >= 0.0 {
         Ok(v)
     } else {
-        invalid(path, format!("must not be negative, got {v}"))
+        invalid(path, format!("must not be negative, got {}", short(v)))
     }
 }
 
-fn vector(path: &str, v: Vec3) -> Result<Vector3<f64>> {
+/// The largest gravity a scenario may set, m/s² (about 100 g): beyond it the reference's
+/// r̈_R − g and the vehicle's weight leave the range where a flight means anything (gravity
+/// −1e308 overflowed in planning and was blamed on the trajectory).
+pub const MAX_GRAVITY: f64 = 1e3;
+
+/// The mass range a vehicle (or the controller's model) may have, kg: a milligram to a thousand
+/// tonnes. Beyond it the products the laws form (m·g, m·r⁽⁴⁾) leave double precision — mass
+/// 1e308 overflowed to a non-finite wrench at t = 0, a subnormal 5e-324 gave no thrust at all.
+pub const MASS_RANGE_KG: (f64, f64) = (1e-6, 1e6);
+
+fn mass(path: &str, m: f64) -> Result<f64> {
+    positive(path, m)?;
+    let (lo, hi) = MASS_RANGE_KG;
+    if !(lo..=hi).contains(&m) {
+        return invalid(
+            path,
+            format!("must lie between {lo:e} and {hi:e} kg, got {m:e} kg"),
+        );
+    }
+    Ok(m)
+}
+
+/// Refuses rotors that cannot hold the vehicle in hover: N·F_max ≤ m·‖g‖ (it can only fall) or
+/// N·F_min > m·‖g‖ (it can only climb). The reference's own rotor forces are checked against
+/// the limits when the run is planned.
+fn rotors_hover(vehicle: &VehicleSpec, gravity: &Vector3<f64>) -> Result<()> {
+    let weight = vehicle.mass * gravity.norm();
+    let rotors = 4.0;
+    if rotors * vehicle.rotor_force_max <= weight {
+        return invalid(
+            "vehicle.rotor_force_max",
+            format!(
+                "4 rotors of at most {} N lift {} N, not more than the weight m·|g| = {} N; the vehicle cannot hover",
+                short(vehicle.rotor_force_max),
+                short(rotors * vehicle.rotor_force_max),
+                short(weight)
+            ),
+        );
+    }
+    if rotors * vehicle.rotor_force_min > weight {
+        return invalid(
+            "vehicle.rotor_force_min",
+            format!(
+                "4 rotors of at least {} N push {} N, more than the weight m·|g| = {} N; the vehicle cannot hover",
+                short(vehicle.rotor_force_min),
+                short(rotors * vehicle.rotor_force_min),
+                short(weight)
+            ),
+        );
+    }
+    Ok(())
+}
+
+fn vector(path: &str, v: [f64; 3]) -> Result<Vector3<f64>> {
     for (i, c) in v.iter().enumerate() {
         finite(&format!("{path}[{i}]"), *c)?;
     }
     Ok(Vector3::from(v))
 }
 
-fn direction(path: &str, v: Vec3) -> Result<Vector3<f64>> {
+fn direction(path: &str, v: [f64; 3]) -> Result<Vector3<f64>> {
     let v = vector(path, v)?;
     let n = v.norm();
     if n > 1e-9 && n.is_finite() {
@@ -94,17 +157,21 @@ fn only(table: &str, kind: &str, present: &[(&'static str, bool)], allowed: &[&s
     Ok(())
 }
 
+/// Whether `n` may name a scenario (and so its output folder): non-empty, letters, digits, '-',
+/// '_' and '.', not starting with '.' (no hidden folder, no `..`).
+pub(crate) fn is_name(n: &str) -> bool {
+    !n.is_empty()
+        && n.chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+        && !n.starts_with('.')
+}
+
 /// Validates a parsed file.
 pub(crate) fn scenario(file: raw::ScenarioFile) -> Result<Scenario> {
     let name = match file.name {
         Some(n) => {
             let n = n.trim().to_string();
-            if n.is_empty()
-                || !n
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
-                || n.starts_with('.')
-            {
+            if !is_name(&n) {
                 return invalid(
                     "name",
                     format!(
@@ -130,6 +197,7 @@ pub(crate) fn scenario(file: raw::ScenarioFile) -> Result<Scenario> {
     let controller = controller(file.controller.unwrap_or_default())?;
     let model = file.model.map(|m| model(m, &vehicle)).transpose()?;
     let simulation = simulation(file.simulation.unwrap_or_default())?;
+    rotors_hover(&vehicle, &simulation.gravity)?;
     if let Some(d) = duration
         && d / simulation.dt > MAX_STEPS
     {
@@ -225,7 +293,7 @@ fn vehicle(file: raw::VehicleFile) -> Result<(VehicleSpec, Option<f64>)> {
     let p = "vehicle";
     let mut spec = VehicleSpec::reference();
     if let Some(m) = file.mass {
-        spec.mass = positive(&join(p, "mass"), m)?;
+        spec.mass = mass(&join(p, "mass"), m)?;
     }
     if let Some(i) = &file.inertia {
         spec.inertia = inertia(&join(p, "inertia"), i)?;
@@ -253,6 +321,15 @@ fn vehicle(file: raw::VehicleFile) -> Result<(VehicleSpec, Option<f64>)> {
     }
     if let Some(max) = file.rotor_force_max {
         spec.rotor_force_max = finite(&join(p, "rotor_force_max"), max)?;
+    }
+    if !(spec.rotor_force_max > 0.0) {
+        return invalid(
+            &join(p, "rotor_force_max"),
+            format!(
+                "must be positive (a rotor that cannot push up cannot lift the vehicle), got {} N",
+                short(spec.rotor_force_max)
+            ),
+        );
     }
     if !(spec.rotor_force_min < spec.rotor_force_max) {
         return invalid(
@@ -308,7 +385,7 @@ fn vehicle(file: raw::VehicleFile) -> Result<(VehicleSpec, Option<f64>)> {
 fn model(file: raw::ModelFile, vehicle: &VehicleSpec) -> Result<ModelSpec> {
     let mass = file
         .mass
-        .map(|m| positive("model.mass", m))
+        .map(|m| mass("model.mass", m))
         .transpose()?
         .unwrap_or(vehicle.mass);
     let inertia = file
@@ -370,7 +447,7 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
         });
     };
     let path = |k: &str| join(p, k);
-    let vec_or = |k: &str, v: Option<Vec3>, d: [f64; 3]| vector(&path(k), v.unwrap_or(d));
+    let vec_or = |k: &str, v: Option<Vec3>, d: [f64; 3]| vector(&path(k), v.map_or(d, |v| v.0));
     let pos_or = |k: &str, v: Option<f64>, d: f64| positive(&path(k), v.unwrap_or(d));
     let two_g = 2.0 * STANDARD_GRAVITY;
     let shape = match kind {
@@ -395,7 +472,7 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
             };
             Shape::Line {
                 start: vec_or("start", t.start, [0.0, 0.0, 1.0])?,
-                end: vector(&path("end"), end)?,
+                end: vector(&path("end"), end.0)?,
                 start_time: finite(&path("start_time"), t.start_time.unwrap_or(0.0))?,
                 move_duration: pos_or("move_duration", t.move_duration, 5.0)?,
             }
@@ -404,7 +481,7 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
             only(p, kind, &present, &["center", "normal", "radius", "speed"])?;
             Shape::Circle {
                 center: vec_or("center", t.center, [0.0, 0.0, 1.0])?,
-                normal: direction(&path("normal"), t.normal.unwrap_or([0.0, 0.0, 1.0]))?,
+                normal: direction(&path("normal"), t.normal.map_or([0.0, 0.0, 1.0], |n| n.0))?,
                 radius: pos_or("radius", t.radius, 1.0)?,
                 speed: pos_or("speed", t.speed, 1.0)?,
             }
@@ -439,7 +516,10 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
                     "centripetal_acceleration",
                 ],
             )?;
-            let direction = direction(&path("direction"), t.direction.unwrap_or([1.0, 0.0, 0.0]))?;
+            let direction = direction(
+                &path("direction"),
+                t.direction.map_or([1.0, 0.0, 0.0], |d| d.0),
+            )?;
             if direction.z.abs() > (1.0 - 1e-6) * direction.norm() {
                 return invalid(
                     &path("direction"),
@@ -525,7 +605,7 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
             let points = points
                 .iter()
                 .enumerate()
-                .map(|(i, w)| vector(&format!("{p}.points[{i}]"), *w))
+                .map(|(i, w)| vector(&format!("{p}.points[{i}]"), w.0))
                 .collect::<Result<Vec<_>>>()?;
             let closed = t.closed.unwrap_or(false);
             let timing = match (t.durations, t.max_speed, t.max_acceleration) {
@@ -605,7 +685,8 @@ fn trajectory(t: raw::TrajectoryFile) -> Result<TrajectorySpec> {
 
 fn heading(h: raw::HeadingFile) -> Result<HeadingSpec> {
     let p = "heading";
-    let dir = |d: Option<Vec3>| direction(&join(p, "direction"), d.unwrap_or([1.0, 0.0, 0.0]));
+    let dir =
+        |d: Option<Vec3>| direction(&join(p, "direction"), d.map_or([1.0, 0.0, 0.0], |d| d.0));
     match h.kind.as_deref().unwrap_or("velocity") {
         "velocity" => {
             only(p, "velocity", &[("direction", h.direction.is_some())], &[])?;
@@ -626,7 +707,7 @@ fn initial_error(e: raw::InitialErrorFile) -> Result<InitialError> {
     let tilt_axis = match e.tilt_axis {
         Some(a) => {
             let path = join(p, "tilt_axis");
-            let a = direction(&path, a)?;
+            let a = direction(&path, a.0)?;
             let horizontal = Vector3::new(a.x, a.y, 0.0);
             if horizontal.norm() < 1e-6 * a.norm() {
                 return invalid(
@@ -653,12 +734,12 @@ fn initial_error(e: raw::InitialErrorFile) -> Result<InitialError> {
         );
     }
     Ok(InitialError {
-        position: vector(&join(p, "position"), e.position.unwrap_or([0.0; 3]))?,
-        velocity: vector(&join(p, "velocity"), e.velocity.unwrap_or([0.0; 3]))?,
+        position: vector(&join(p, "position"), e.position.map_or([0.0; 3], |v| v.0))?,
+        velocity: vector(&join(p, "velocity"), e.velocity.map_or([0.0; 3], |v| v.0))?,
         delta,
         tilt,
         tilt_axis,
-        omega: vector(&join(p, "omega"), e.omega.unwrap_or([0.0; 3]))?,
+        omega: vector(&join(p, "omega"), e.omega.map_or([0.0; 3], |v| v.0))?,
     })
 }
 
@@ -678,7 +759,8 @@ pub(crate) fn controller_error(
         _ => &[],
     };
     let path = match err.source {
-        ControlDesignError::UnstablePole { index, .. } => format!("{list}[{index}]"),
+        ControlDesignError::UnstablePole { index, .. }
+        | ControlDesignError::NegligiblePole { index, .. } => format!("{list}[{index}]"),
         ControlDesignError::NonFinitePole { index, re, .. } => {
             match (poles.get(index), re.is_finite()) {
                 (Some(Pole::ConjugatePair { .. }), true) => format!("{list}[{index}].im"),
@@ -725,7 +807,25 @@ fn simulation(s: raw::SimulationFile) -> Result<SimulationSpec> {
         }
     };
     let gravity = match s.gravity {
-        Some(g) => vector(&join(p, "gravity"), g)?,
+        Some(g) => {
+            let g = vector(&join(p, "gravity"), g.0)?;
+            // The largest component first: the norm of (0, 0, -1e308) overflows.
+            let size = if g.amax() > MAX_GRAVITY {
+                g.amax()
+            } else {
+                g.norm()
+            };
+            if !(size <= MAX_GRAVITY) {
+                return invalid(
+                    &join(p, "gravity"),
+                    format!(
+                        "|g| must be at most {MAX_GRAVITY} m/s² (about 100 g), got {} m/s²",
+                        short(size)
+                    ),
+                );
+            }
+            g
+        }
         None => standard_gravity(),
     };
     let command_delay = usize::try_from(s.command_delay.unwrap_or(0)).unwrap_or(usize::MAX);
@@ -792,7 +892,7 @@ fn wind(w: raw::WindFile) -> Result<WindSpec> {
         ("phase", w.phase.is_some()),
         ("altitude", w.altitude.is_some()),
     ];
-    let v = |k: &str, x: Option<Vec3>| vector(&join(p, k), x.unwrap_or([0.0; 3]));
+    let v = |k: &str, x: Option<Vec3>| vector(&join(p, k), x.map_or([0.0; 3], |x| x.0));
     let kind = w.kind.as_deref().unwrap_or("calm");
     match kind {
         "calm" => {
