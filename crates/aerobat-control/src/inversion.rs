@@ -126,24 +126,12 @@ impl AttitudeError {
         self.reference_from_body.matrix()[(2, 2)]
     }
 
-    /// The tilt error α = ∠(ē_z, e_z) ∈ [0, π), rad, as 2·atan(s/(1 + D_zᶻ)) with
-    /// s = √((D_zˣ)² + (D_zʸ)²) and the decomposition's cancellation-free margin 1 + D_zᶻ
-    /// (tan(α/2) = sin α/(1 + cos α)): accurate near 0 and π, where arccos D_zᶻ is not, and one
-    /// `atan` instead of an `atan2` on every evaluation.
+    /// The tilt error α = ∠(ē_z, e_z) ∈ [0, π), rad ([`aerobat_so3::tilt_angle`] of D).
     #[must_use]
     #[inline]
     pub fn tilt_angle(&self) -> f64 {
-        tilt_angle_of(&self.reference_from_body, &self.tilt_twist)
+        aerobat_so3::tilt_angle(&self.reference_from_body)
     }
-}
-
-/// α = 2·atan(s/(1 + D_zᶻ)) of [`AttitudeError::tilt_angle`], for `d` = D and its decomposition
-/// (shared with the baselines' diagnostics).
-#[inline]
-pub(crate) fn tilt_angle_of(d: &Rotation3<f64>, tilt_twist: &TiltTwist) -> f64 {
-    let m = d.matrix();
-    let (x, y) = (m[(0, 2)], m[(1, 2)]);
-    2.0 * libm::atan((x * x + y * y).sqrt() * tilt_twist.inv_margin())
 }
 
 /// Checks the inputs of a law for NaN and ∞ (the state, the controller state `z` and the

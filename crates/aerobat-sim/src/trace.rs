@@ -6,7 +6,7 @@
 //! Column sources: the state columns are the true plant state; `x_ref … qz_ref` the reference
 //! sample; `dx … dbar_z` are d = r − r_R and d̄ = R_Rᵀ d; `alpha`, `delta` and
 //! `thrust_axis_alignment` are computed by the simulator from the true attitude error
-//! D = R_Rᵀ R (α = atan2(‖(D_zˣ, D_zʸ)‖, D_zᶻ), δ the twist of D = P·Δ, 0 where undefined at
+//! D = R_Rᵀ R (α = `aerobat_so3::tilt_angle`, atan2(‖(D_zˣ, D_zʸ)‖, D_zᶻ), δ the twist of D = P·Δ, 0 where undefined at
 //! α = π), so they are ground truth also under measurement noise or sampled-data feedback;
 //! `thrust`, `tau_*` are the wrench the plant receives (the held, possibly delayed command);
 //! `f1 … f4` and `saturation` come from [`Plant::actuation`](aerobat_core::Plant::actuation);
@@ -152,7 +152,8 @@ impl HalfTurn {
 
 /// The ground-truth errors of an instant, from the true state and the reference: d = r − r_R,
 /// d̄ = R_Rᵀ d, and from D = R_Rᵀ R the tilt α (as a [`HalfTurn`] from
-/// (‖(D_zˣ, D_zʸ)‖, D_zᶻ), so D_zᶻ is its cosine), the twist δ of D = P·Δ (as its (sin, cos)
+/// (‖(D_zˣ, D_zʸ)‖, D_zᶻ), the pair whose atan2 is [`aerobat_so3::tilt_angle`], so D_zᶻ is its
+/// cosine and [`HalfTurn::angle`] equals that function bit for bit), the twist δ of D = P·Δ (as its (sin, cos)
 /// pair; δ = 0 where undefined, at α = π). No `atan2`: the angles are taken only where a row is
 /// built.
 #[derive(Debug, Clone, Copy, PartialEq)]

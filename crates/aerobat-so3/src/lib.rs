@@ -16,7 +16,7 @@ mod exp_log;
 mod tilt_twist;
 
 pub use exp_log::{exp, left_jacobian, log, right_jacobian, right_jacobian_inverse};
-pub use tilt_twist::{MIN_MARGIN, TiltTwist, TwistComponents, rot_z};
+pub use tilt_twist::{MIN_MARGIN, TiltTwist, TwistComponents, rot_z, tilt_angle};
 
 use nalgebra::{Matrix3, Vector3};
 

@@ -40,6 +40,37 @@ pub fn rot_z(angle: f64) -> Rotation3<f64> {
     Rotation3::from_matrix_unchecked(Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0))
 }
 
+/// The tilt angle α = ∠(ē_z, e_z) ∈ [0, π] of an attitude error D = R_Rᵀ R: the angle between
+/// the reference thrust axis and the body thrust axis D_z = D·e_z (the last column of D), as
+/// atan2(√((D_zˣ)² + (D_zʸ)²), D_zᶻ). This is the one definition every law's diagnostics, the
+/// simulator's trace and [`TiltTwist::tilt_angle`] use. It is defined everywhere (α = π
+/// included), accurate near 0 and π where arccos D_zᶻ is not, and it is the angle of the stored
+/// column even where D is orthogonal only to rounding (D_z a unit vector, so the sum of squares
+/// cannot overflow and `hypot` is not needed).
+///
+/// # Example
+/// ```
+/// use aerobat_so3::{exp, tilt_angle};
+/// use approx::assert_relative_eq;
+/// use nalgebra::Vector3;
+/// let d = exp(&Vector3::new(1e-9, 0.0, 0.0));
+/// assert_relative_eq!(tilt_angle(&d), 1e-9, max_relative = 1e-12);
+/// let upside_down = exp(&Vector3::new(std::f64::consts::PI, 0.0, 0.0));
+/// assert_relative_eq!(tilt_angle(&upside_down), std::f64::consts::PI, epsilon = 1e-15);
+/// ```
+#[must_use]
+#[inline]
+pub fn tilt_angle(reference_from_body: &Rotation3<f64>) -> f64 {
+    let m = reference_from_body.matrix();
+    tilt_angle_of_axis(m[(0, 2)], m[(1, 2)], m[(2, 2)])
+}
+
+/// α = atan2(√(x² + y²), z) of [`tilt_angle`] for the thrust axis D_z = (x, y, z).
+#[inline]
+fn tilt_angle_of_axis(x: f64, y: f64, z: f64) -> f64 {
+    f64::atan2((x * x + y * y).sqrt(), z)
+}
+
 /// `1 + z` for the z component of a unit vector (x, y, z), without cancellation when z < 0.
 #[inline]
 fn one_plus_z(x: f64, y: f64, z: f64) -> f64 {
@@ -291,9 +322,7 @@ impl TiltTwist {
         self.inv_margin
     }
 
-    /// The tilt angle α = arccos D_zᶻ ∈ [0, π), computed as atan2(√(x² + y²), z), which is
-    /// accurate near 0 and near π where arccos is not (D_z is a unit vector, so x² + y² cannot
-    /// overflow and `hypot` is not needed).
+    /// The tilt angle α = ∠(ē_z, e_z) ∈ [0, π) of D, as [`tilt_angle`] computes it.
     ///
     /// # Example
     /// ```
@@ -307,8 +336,7 @@ impl TiltTwist {
     #[must_use]
     #[inline]
     pub fn tilt_angle(&self) -> f64 {
-        let (x, y) = (self.d_z.x, self.d_z.y);
-        f64::atan2((x * x + y * y).sqrt(), self.d_z.z)
+        tilt_angle_of_axis(self.d_z.x, self.d_z.y, self.d_z.z)
     }
 
     /// The tilt axis ā_P = (−D_zʸ, D_zˣ, 0)/‖·‖ in reference coordinates, or `None` when there

@@ -238,19 +238,13 @@ pub(crate) fn reference_heading(r: &ReferenceSample) -> Jet {
 }
 
 /// The attitude diagnostics every controller reports, from D = R_Rᵀ R: the tilt error
-/// α = ∠(ē_z, e_z) (as [`crate::AttitudeError::tilt_angle`] computes it, 2·atan(s/(1 + D_zᶻ))
-/// with s = √((D_zˣ)² + (D_zʸ)²) and the decomposition's margin; atan2(s, D_zᶻ) where the
-/// decomposition is undefined), the twist δ of D = P·Δ (0 where undefined, 1 + D_zᶻ ≤ 1e-30)
-/// and D_zᶻ.
+/// α = ∠(ē_z, e_z) ([`aerobat_so3::tilt_angle`]), the twist δ of D = P·Δ (0 where undefined,
+/// 1 + D_zᶻ ≤ 1e-30) and D_zᶻ.
 #[inline]
 pub(crate) fn attitude_diagnostics(x: &RigidBodyState, r: &ReferenceSample) -> (f64, f64, f64) {
     let d = r.world_from_reference.inverse() * x.world_from_body;
-    let m = d.matrix();
-    let (dx, dy, dz) = (m[(0, 2)], m[(1, 2)], m[(2, 2)]);
-    match TiltTwist::from_rotation(&d) {
-        Ok(tt) => (crate::inversion::tilt_angle_of(&d, &tt), tt.twist(), dz),
-        Err(_) => (f64::atan2((dx * dx + dy * dy).sqrt(), dz), 0.0, dz),
-    }
+    let twist = TiltTwist::from_rotation(&d).map_or(0.0, |tt| tt.twist());
+    (aerobat_so3::tilt_angle(&d), twist, d.matrix()[(2, 2)])
 }
 
 /// `true` when every diagnostic value is finite (one branch-free [`FiniteCheck`]).

@@ -320,8 +320,9 @@ fn synthetic_reference_is_self_consistent() {
     }
 }
 
-/// The tilt angle 2·atan(s/(1 + D_zᶻ)) against the exact tilt α of D = exp(α·n)·Rz(0.3) with a
-/// horizontal axis n, to 8 ulp relative from 1e-12 rad to π − 1e-7, and against the atan2 form.
+/// The tilt angle (the atan2 form of `aerobat_so3::tilt_angle`) against the exact tilt α of
+/// D = exp(α·n)·Rz(0.3) with a horizontal axis n, to 8 ulp relative from 1e-12 rad to π − 1e-7,
+/// and against the half-angle form 2·atan(s/(1 + D_zᶻ)) with the decomposition's margin.
 #[test]
 fn tilt_angle_is_accurate_from_zero_to_near_pi() {
     let r = ReferenceSample::hover(0.0, Vector3::zeros(), 0.4, aerobat_core::standard_gravity());
@@ -351,13 +352,14 @@ fn tilt_angle_is_accurate_from_zero_to_near_pi() {
             let attitude = AttitudeError::new(&x, &r, 1e-30).expect("regular");
             let tilt = attitude.tilt_angle();
             let m = attitude.reference_from_body().matrix();
-            let atan2_form = f64::atan2(m[(0, 2)].hypot(m[(1, 2)]), m[(2, 2)]);
-            // Relative accuracy at every angle (the atan2 form agrees to the same).
+            let half_angle_form =
+                2.0 * (m[(0, 2)].hypot(m[(1, 2)]) * attitude.tilt_twist().inv_margin()).atan();
+            // Relative accuracy at every angle (the half-angle form agrees to the same).
             let tolerance = 8.0 * f64::EPSILON * alpha;
             assert!((tilt - alpha).abs() <= tolerance, "α = {alpha}: {tilt}");
             assert!(
-                (tilt - atan2_form).abs() <= tolerance,
-                "α = {alpha}: {atan2_form}"
+                (tilt - half_angle_form).abs() <= tolerance,
+                "α = {alpha}: {half_angle_form}"
             );
         }
     }

@@ -250,6 +250,8 @@ fn trace_angles_are_the_true_attitude_error_and_match_the_controller_diagnostics
         let rebuilt = tt.tilt() * aerobat_so3::rot_z(row.twist_angle);
         assert_relative_eq!(rebuilt, d, epsilon = 1e-12);
         assert_relative_eq!(row.tilt_angle, row.diagnostics.tilt_angle, epsilon = 1e-15);
+        // The trace's α is the one tilt-angle function's, bit for bit.
+        assert_eq!(row.tilt_angle, aerobat_so3::tilt_angle(&d));
         assert_relative_eq!(
             row.twist_angle,
             row.diagnostics.twist_angle,

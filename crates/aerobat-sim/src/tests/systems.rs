@@ -100,7 +100,7 @@ fn diagnostics(x: &RigidBodyState, r: &ReferenceSample, free_fall_margin: f64) -
     let d = r.world_from_reference.inverse() * x.world_from_body;
     let dm = d.matrix();
     Diagnostics {
-        tilt_angle: f64::atan2(dm[(0, 2)].hypot(dm[(1, 2)]), dm[(2, 2)]),
+        tilt_angle: aerobat_so3::tilt_angle(&d),
         twist_angle: aerobat_so3::TiltTwist::from_rotation(&d).map_or(0.0, |tt| tt.twist()),
         thrust_axis_alignment: dm[(2, 2)],
         free_fall_margin,
