@@ -280,8 +280,9 @@ struct Start<P: Plant, C: Controller> {
     reference: ReferenceSample,
 }
 
-/// A run in progress: where rows go and what has been recorded.
-struct Recorder<S> {
+/// The bookkeeping of one run in progress: the sink rows go to, the metrics accumulated so far
+/// and the last recorded instant; [`RunInProgress::record`] checks and records each instant.
+struct RunInProgress<S> {
     sink: S,
     metrics: MetricsAccumulator,
     /// Time of the last recorded instant (`None` before the first).
@@ -291,7 +292,7 @@ struct Recorder<S> {
     steps: usize,
 }
 
-impl<S: TraceSink> Recorder<S> {
+impl<S: TraceSink> RunInProgress<S> {
     /// Checks and records the instant `t`: its metrics always, its row when the sink keeps rows.
     fn record<P: Plant>(
         &mut self,
@@ -403,7 +404,7 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
     /// Never panics: a failure stops the run, the report carries the error and the sink keeps
     /// every row up to the failure. [`TraceSink::finish`] is called in every case.
     pub fn run<S: TraceSink + ?Sized>(&self, sink: &mut S) -> RunReport {
-        let mut recorder = Recorder {
+        let mut run = RunInProgress {
             sink: Decimate::new(sink, self.config.decimation),
             metrics: MetricsAccumulator::new(self.config.settling_threshold),
             last_t: None,
@@ -411,20 +412,20 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
             steps: 0,
         };
         let mut result = if self.config.control_period.is_some() {
-            self.run_sampled(&mut recorder)
+            self.run_sampled(&mut run)
         } else {
-            self.run_continuous(&mut recorder)
+            self.run_continuous(&mut run)
         };
-        let finished = recorder.sink.finish();
+        let finished = run.sink.finish();
         if result.is_ok() {
             result = finished;
         }
         RunReport {
             result,
-            t_end: recorder.last_t.unwrap_or(self.config.t0),
-            steps: recorder.steps,
-            metrics: recorder.metrics.finish(),
-            final_rigid_body: recorder.last_rigid_body,
+            t_end: run.last_t.unwrap_or(self.config.t0),
+            steps: run.steps,
+            metrics: run.metrics.finish(),
+            final_rigid_body: run.last_rigid_body,
         }
     }
 
@@ -559,7 +560,7 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
         })
     }
 
-    fn run_continuous<S: TraceSink>(&self, rec: &mut Recorder<S>) -> Result<(), SimError> {
+    fn run_continuous<S: TraceSink>(&self, rec: &mut RunInProgress<S>) -> Result<(), SimError> {
         let n = self.config.step_count();
         let integrator = self.config.integrator;
         let start = self.start()?;
@@ -605,7 +606,7 @@ impl<P: Plant, C: Controller, R: Reference> Simulation<P, C, R> {
         Ok(())
     }
 
-    fn run_sampled<S: TraceSink>(&self, rec: &mut Recorder<S>) -> Result<(), SimError> {
+    fn run_sampled<S: TraceSink>(&self, rec: &mut RunInProgress<S>) -> Result<(), SimError> {
         let n = self.config.step_count();
         let per_period = self.config.period_steps();
         let period = self.config.control_period.unwrap_or(self.config.dt);

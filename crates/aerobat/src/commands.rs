@@ -9,7 +9,7 @@ use std::time::Instant;
 use aerobat_sim::{Campaign, Percentiles, RunReport};
 use nalgebra::Vector3;
 
-use crate::output::{self, CompareRow, OutputError, Recorder, Summary};
+use crate::output::{self, CompareRow, CsvAndPlotSink, OutputError, Summary};
 use crate::plot::{self, CompareSeries, PlotInfo};
 use crate::run::{Overrides, Perturbation, Prepared};
 use crate::scenario::{BUILTIN, ControllerKind, Scenario, ScenarioError};
@@ -122,12 +122,12 @@ fn fly_prepared(
 ) -> Result<(Flight, Vec<aerobat_sim::TraceRow>), CommandError> {
     let _lock = output::lock_dir(dir)?;
     let csv = output::trace_writer(dir)?;
-    let mut recorder = Recorder::new(Some(csv), expected_rows(prepared), output::PLOT_ROWS);
+    let mut sink = CsvAndPlotSink::new(Some(csv), expected_rows(prepared), output::PLOT_ROWS);
     if let Some(progress) = progress {
-        recorder = recorder.with_progress(progress);
+        sink = sink.with_progress(progress);
     }
     let start = Instant::now();
-    let report = prepared.run(&mut recorder);
+    let report = prepared.run(&mut sink);
     let wall = start.elapsed().as_secs_f64();
     let summary = Summary::new(prepared, &report, wall);
     if let Some(aerobat_sim::SimError::Trace { message, .. }) = report.error() {
@@ -137,9 +137,9 @@ fn fly_prepared(
         }
         .into());
     }
-    let rows = std::mem::take(&mut recorder.rows);
+    let rows = std::mem::take(&mut sink.rows);
     let trace_path = dir.join("trace.csv");
-    if let Some(csv) = recorder.into_csv() {
+    if let Some(csv) = sink.into_csv() {
         let file = csv
             .into_inner()
             .map_err(|e| OutputError::io(&trace_path, e))?;

@@ -1,6 +1,6 @@
 //! What a run leaves behind: `trace.csv` (streamed while the simulation runs, docs/output-format.md
 //! columns first), `summary.json` (the [`Summary`]), the comparison table of `aerobat compare`
-//! (CSV and Markdown) and the per-run CSV of `aerobat campaign`; and the [`Recorder`] sink that
+//! (CSV and Markdown) and the per-run CSV of `aerobat campaign`; and the [`CsvAndPlotSink`] that
 //! writes the CSV and keeps a thinned copy of the rows in memory for the plots.
 
 use std::fs::File;
@@ -56,12 +56,12 @@ pub const PLOT_ROWS: usize = 4000;
 /// Called with the simulated time of the latest row, every [`PROGRESS_ROWS`] rows.
 pub type RowProgress = Box<dyn Fn(f64) + Send>;
 
-/// Rows between two calls of a [`Recorder`]'s progress callback.
+/// Rows between two calls of a [`CsvAndPlotSink`]'s progress callback.
 pub const PROGRESS_ROWS: usize = 1024;
 
 /// A sink that writes every row to a CSV trace (if any) and keeps every `stride`-th row, and
 /// the last one, in memory.
-pub struct Recorder<W: Write> {
+pub struct CsvAndPlotSink<W: Write> {
     csv: Option<CsvTraceWriter<W>>,
     /// The rows kept (time order).
     pub rows: Vec<TraceRow>,
@@ -71,9 +71,9 @@ pub struct Recorder<W: Write> {
     progress: Option<RowProgress>,
 }
 
-impl<W: Write> core::fmt::Debug for Recorder<W> {
+impl<W: Write> core::fmt::Debug for CsvAndPlotSink<W> {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.debug_struct("Recorder")
+        f.debug_struct("CsvAndPlotSink")
             .field("rows", &self.rows.len())
             .field("stride", &self.stride)
             .field("seen", &self.seen)
@@ -81,13 +81,13 @@ impl<W: Write> core::fmt::Debug for Recorder<W> {
     }
 }
 
-impl<W: Write> Recorder<W> {
+impl<W: Write> CsvAndPlotSink<W> {
     /// A recorder writing to `csv` that keeps about `keep` of `expected_rows` rows.
     ///
     /// # Example
     /// ```
-    /// use aerobat::output::Recorder;
-    /// let r = Recorder::<Vec<u8>>::new(None, 10_000, 100);
+    /// use aerobat::output::CsvAndPlotSink;
+    /// let r = CsvAndPlotSink::<Vec<u8>>::new(None, 10_000, 100);
     /// assert!(r.rows.is_empty());
     /// ```
     #[must_use]
@@ -115,7 +115,7 @@ impl<W: Write> Recorder<W> {
     }
 }
 
-impl<W: Write> TraceSink for Recorder<W> {
+impl<W: Write> TraceSink for CsvAndPlotSink<W> {
     fn record(&mut self, row: &TraceRow) -> Result<(), SimError> {
         if let Some(csv) = &mut self.csv {
             csv.record(row)?;
