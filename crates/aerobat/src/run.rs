@@ -505,6 +505,7 @@ impl Prepared {
             steps: 0,
             metrics: None,
             final_rigid_body: self.initial_state,
+            final_integral: None,
         }
     }
 
@@ -573,6 +574,7 @@ fn simulate<P: Plant, C: Controller, S: TraceSink + ?Sized>(
             steps: 0,
             metrics: None,
             final_rigid_body: *x0,
+            final_integral: None,
         },
     }
 }
