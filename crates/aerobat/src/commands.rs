@@ -9,7 +9,7 @@ use std::time::Instant;
 use aerobat_sim::{Campaign, Percentiles, RunReport};
 use nalgebra::Vector3;
 
-use crate::output::{self, CompareRow, OutputError, Recorder, Summary};
+use crate::output::{self, CompareRow, CsvAndPlotSink, OutputError, Summary};
 use crate::plot::{self, CompareSeries, PlotInfo};
 use crate::run::{Overrides, Perturbation, Prepared};
 use crate::scenario::{BUILTIN, ControllerKind, Scenario, ScenarioError};
@@ -137,15 +137,15 @@ fn fly_prepared(
     } = options;
     let _lock = output::lock_dir(dir)?;
     let csv = output::trace_writer(dir, prepared.law.has_integral_states())?;
-    let mut recorder = Recorder::new(Some(csv), expected_rows(prepared), output::PLOT_ROWS);
+    let mut sink = CsvAndPlotSink::new(Some(csv), expected_rows(prepared), output::PLOT_ROWS);
     if let Some(progress) = progress {
-        recorder = recorder.with_progress(progress);
+        sink = sink.with_progress(progress);
     }
     if let Some(stop) = stop {
         recorder = recorder.with_stop(stop);
     }
     let start = Instant::now();
-    let report = prepared.run(&mut recorder);
+    let report = prepared.run(&mut sink);
     let wall = start.elapsed().as_secs_f64();
     let mut summary = Summary::new(prepared, &report, wall);
     if summary.interrupted
@@ -163,9 +163,9 @@ fn fly_prepared(
         }
         .into());
     }
-    let rows = std::mem::take(&mut recorder.rows);
+    let rows = std::mem::take(&mut sink.rows);
     let trace_path = dir.join("trace.csv");
-    if let Some(csv) = recorder.into_csv() {
+    if let Some(csv) = sink.into_csv() {
         let file = csv
             .into_inner()
             .map_err(|e| OutputError::io(&trace_path, e))?;
