@@ -372,6 +372,16 @@ fn meaningless_vehicles_and_poles_are_refused() {
         ("[vehicle]\nmass = 1e308\n", "vehicle.mass", "got 1e308 kg"),
         ("[model]\nmass = 1e308\n", "model.mass", "between"),
         (
+            "[vehicle]\ninertia = [1e308, 1e308, 1e308]\n",
+            "vehicle.inertia",
+            "must not exceed 1e6 kg·m², got 1e308",
+        ),
+        (
+            "[model]\ninertia = [5e-324, 0.005, 0.009]\n",
+            "model.inertia",
+            "at least 1e-12 kg·m², got 5e-324",
+        ),
+        (
             "[controller]\nposition_poles = [-5e-324, -1, -1, -1]\n",
             "controller.position_poles[0]",
             "at least at 1e-6 rad/s",

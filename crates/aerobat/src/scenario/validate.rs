@@ -228,7 +228,35 @@ pub(crate) fn scenario(file: raw::ScenarioFile) -> Result<Scenario> {
     })
 }
 
+/// The range of a principal moment of inertia (and the largest entry of the matrix), kg·m²:
+/// beyond it the torques and angular accelerations the laws form leave double precision, as the
+/// mass range does for forces (an inertia of 1e308 loaded and failed at t = 0).
+pub const INERTIA_RANGE_KG_M2: (f64, f64) = (1e-12, 1e6);
+
 fn inertia(path: &str, file: &InertiaFile) -> Result<Matrix3<f64>> {
+    let m = inertia_entries(path, file)?;
+    let (lo, hi) = INERTIA_RANGE_KG_M2;
+    for i in 0..3 {
+        let d = m[(i, i)];
+        if d > 0.0 && d < lo {
+            return invalid(
+                path,
+                format!("a principal moment must be at least {lo:e} kg·m², got {d:e}"),
+            );
+        }
+    }
+    let largest = m.amax();
+    if largest > hi {
+        return invalid(
+            path,
+            format!("entries must not exceed {hi:e} kg·m², got {largest:e}"),
+        );
+    }
+    Ok(m)
+}
+
+/// The 3×3 inertia of a file entry, every number finite (positivity is the rigid body's check).
+fn inertia_entries(path: &str, file: &InertiaFile) -> Result<Matrix3<f64>> {
     const SHAPE: &str = "must be [Ixx, Iyy, Izz] (kg·m²) or a 3x3 matrix [[..], [..], [..]]";
     let entries = &file.0;
     if entries.len() != 3 {
