@@ -142,14 +142,14 @@ fn fly_prepared(
         sink = sink.with_progress(progress);
     }
     if let Some(stop) = stop {
-        recorder = recorder.with_stop(stop);
+        sink = sink.with_stop(stop);
     }
     let start = Instant::now();
     let report = prepared.run(&mut sink);
     let wall = start.elapsed().as_secs_f64();
     let mut summary = Summary::new(prepared, &report, wall);
     if summary.interrupted
-        && let Some(last) = recorder.rows.last()
+        && let Some(last) = sink.rows.last()
     {
         // The simulator's t_end is the start of the step whose row was the last written.
         summary.t_end = last.t;

@@ -104,7 +104,7 @@ impl<W: Write> CsvAndPlotSink<W> {
         }
     }
 
-    /// The same recorder, stopping the run after the row during which `stop` was set (e.g. by a
+    /// The same sink, stopping the run after the row during which `stop` was set (e.g. by a
     /// signal handler): that row is written, then `record` returns [`SimError::Trace`] of kind
     /// [`std::io::ErrorKind::Interrupted`], which [`Summary::new`] reports as `"interrupted"`.
     #[must_use]
@@ -113,7 +113,7 @@ impl<W: Write> CsvAndPlotSink<W> {
         self
     }
 
-    /// The same recorder, calling `progress(t)` every [`PROGRESS_ROWS`] rows.
+    /// The same sink, calling `progress(t)` every [`PROGRESS_ROWS`] rows.
     #[must_use]
     pub fn with_progress(mut self, progress: RowProgress) -> Self {
         self.progress = Some(progress);
@@ -267,7 +267,7 @@ impl From<&aerobat_core::IntegralReport> for IntegralSummary {
     }
 }
 
-/// Whether `report` ended because its recorder was stopped ([`Recorder::with_stop`]).
+/// Whether `report` ended because its sink was stopped ([`CsvAndPlotSink::with_stop`]).
 #[must_use]
 pub fn is_interrupted(report: &RunReport) -> bool {
     matches!(
