@@ -34,7 +34,7 @@ const EX_ARM: &str = "#00c8e0";
 const THRUST: &str = "#e01010";
 const GRID: &str = "#c8c8c8";
 
-/// The file name [`write`] writes.
+/// The file name [`write()`] writes.
 pub const FILE: &str = "pose.svg";
 
 /// Writes `pose.svg` of the scene's first track into `dir`; returns its path.

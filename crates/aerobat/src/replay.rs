@@ -31,7 +31,7 @@ const PLACEHOLDER: &str = "/*REPLAY_DATA*/";
 /// Most rows per track in the page.
 pub const MAX_FRAMES: usize = 2000;
 
-/// The file name [`write`] writes.
+/// The file name [`write()`] writes.
 pub const FILE: &str = "replay.html";
 
 /// Colours of the vehicles: Fig. 4's blue body and green path when there is one vehicle,
