@@ -89,18 +89,12 @@ pub fn characteristic_polynomial<const N: usize>(
     polynomial_for("error dynamics", poles)
 }
 
-fn polynomial_for<const N: usize>(
+/// Every pole finite and decaying at least at [`MIN_POLE_DECAY_RATE`], the first offender
+/// reported by index; the checks every gain design runs before it looks at the count's meaning.
+pub(crate) fn check_poles(
     subsystem: &'static str,
     poles: &[Pole],
-) -> Result<[f64; N], ControlDesignError> {
-    let got: usize = poles.iter().map(Pole::order).sum();
-    if got != N {
-        return Err(ControlDesignError::WrongPoleCount {
-            subsystem,
-            expected: N,
-            got,
-        });
-    }
+) -> Result<(), ControlDesignError> {
     for (index, pole) in poles.iter().enumerate() {
         let (re, im) = (pole.real_part(), pole.imaginary_part());
         if !(re.is_finite() && im.is_finite()) {
@@ -126,6 +120,22 @@ fn polynomial_for<const N: usize>(
             });
         }
     }
+    Ok(())
+}
+
+fn polynomial_for<const N: usize>(
+    subsystem: &'static str,
+    poles: &[Pole],
+) -> Result<[f64; N], ControlDesignError> {
+    let got: usize = poles.iter().map(Pole::order).sum();
+    if got != N {
+        return Err(ControlDesignError::WrongPoleCount {
+            subsystem,
+            expected: N,
+            got,
+        });
+    }
+    check_poles(subsystem, poles)?;
     // c holds the non-leading coefficients of a monic polynomial of degree `deg`.
     let mut c = [0.0; N];
     let mut deg = 0usize;

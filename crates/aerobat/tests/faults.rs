@@ -143,19 +143,8 @@ fn sigint_during_a_campaign_keeps_the_finished_runs() {
             .stderr(Stdio::piped())
             .spawn()
             .expect("the aerobat binary runs");
-        // Wait until runs are being written (the partial file has rows), then signal.
         let partial = dir.join(".runs.csv.partial");
-        let started = std::time::Instant::now();
-        while std::fs::metadata(&partial).map_or(0, |m| m.len()) < 20_000 {
-            assert!(started.elapsed().as_secs() < 60, "no runs written in 60 s");
-            std::thread::sleep(std::time::Duration::from_millis(20));
-        }
-        let status = Command::new("kill")
-            .args([signal, &child.id().to_string()])
-            .status()
-            .expect("kill runs");
-        assert!(status.success());
-        let out = child.wait_with_output().expect("the campaign ends");
+        let out = signal_once_writing(child, &partial, 20_000, signal);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(code), "{signal}: {stderr}");
         assert!(stderr.contains("interrupted after"), "{stderr}");
@@ -337,6 +326,31 @@ fn a_trace_beyond_the_documented_size_needs_force() {
     assert!(help.contains("--force"), "{help}");
 }
 
+/// Waits until `child` has written `min_bytes` to `partial` (its output under way), sends it
+/// `signal` once with kill(1), and returns what it printed and how it ended.
+fn signal_once_writing(
+    child: std::process::Child,
+    partial: &std::path::Path,
+    min_bytes: u64,
+    signal: &str,
+) -> std::process::Output {
+    let started = std::time::Instant::now();
+    while std::fs::metadata(partial).map_or(0, |m| m.len()) < min_bytes {
+        assert!(
+            started.elapsed().as_secs() < 60,
+            "{} not written in 60 s",
+            partial.display()
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let status = Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(status.success());
+    child.wait_with_output().expect("the run ends")
+}
+
 #[test]
 fn a_signal_during_fly_keeps_the_trace_and_marks_the_summary() {
     for (signal, code) in [("-INT", 130), ("-TERM", 143)] {
@@ -355,19 +369,8 @@ fn a_signal_during_fly_keeps_the_trace_and_marks_the_summary() {
             .stderr(Stdio::piped())
             .spawn()
             .expect("the aerobat binary runs");
-        // Wait until rows are being written, then signal.
         let partial = dir.join(".trace.csv.partial");
-        let started = std::time::Instant::now();
-        while std::fs::metadata(&partial).map_or(0, |m| m.len()) < 200_000 {
-            assert!(started.elapsed().as_secs() < 60, "no rows written in 60 s");
-            std::thread::sleep(std::time::Duration::from_millis(20));
-        }
-        let status = Command::new("kill")
-            .args([signal, &child.id().to_string()])
-            .status()
-            .expect("kill runs");
-        assert!(status.success());
-        let out = child.wait_with_output().expect("the flight ends");
+        let out = signal_once_writing(child, &partial, 200_000, signal);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(code), "{signal}: {stderr}");
         assert!(stderr.contains("interrupted at t ="), "{stderr}");

@@ -49,25 +49,8 @@ impl<const N: usize, const M: usize> IntegralGains<N, M> {
         } else if got == M {
             ScalarGains::design(subsystem, poles).map(Self::Integral)
         } else {
-            // Reject non-finite or unstable poles first (the more useful message), then the count.
-            for (index, pole) in poles.iter().enumerate() {
-                let (re, im) = (pole.real_part(), pole.imaginary_part());
-                if !(re.is_finite() && im.is_finite()) {
-                    return Err(ControlDesignError::NonFinitePole {
-                        subsystem,
-                        index,
-                        re,
-                        im,
-                    });
-                }
-                if re >= 0.0 {
-                    return Err(ControlDesignError::UnstablePole {
-                        subsystem,
-                        index,
-                        re,
-                    });
-                }
-            }
+            // Reject a bad pole first (the more useful message), then the count.
+            crate::gains::check_poles(subsystem, poles)?;
             Err(ControlDesignError::WrongPoleCountOrIntegral {
                 subsystem,
                 plain: N,
