@@ -234,42 +234,13 @@ pub fn designed_quasi_static_error(
     r0: &ReferenceSample,
     t: f64,
 ) -> Vector3<f64> {
-    let rr_t = r0.world_from_reference.inverse();
-    let w = hat(&r0.omega_derivatives[0]);
-    let w1 = hat(&r0.omega_derivatives[1]);
-    let w2 = hat(&r0.omega_derivatives[2]);
-    let m1 = w;
-    let m2 = w1 + w * w;
-    let m3: Matrix3<f64> = w2 + w1 * w + w * w1 * 2.0 + w * w * w;
-    let jet = &r0.position_derivatives;
-    let dbar0 = rr_t * (x0.position_world - jet[0]);
-    let dbar1 = rr_t * (x0.velocity_world - jet[1]) - r0.omega_derivatives[0].cross(&dbar0);
-    let [lz0, lz1] = *gains.along().coefficients();
-    let d = rr_t * x0.world_from_body;
-    let dz = d * Vector3::z();
-    // Second derivative: the z-row fixes ξ₁, the x, y rows d̄̈ˣʸ.
-    let q = rr_t * (jet[2] - r0.gravity_world) + m1 * dbar1 * 2.0 + m2 * dbar0;
-    let dbar2_z = -lz1 * dbar1.z - lz0 * dbar0.z;
-    let xi1 = (q.z + dbar2_z) / dz.z;
-    let dbar2 = Vector3::new(dz.x * xi1 - q.x, dz.y * xi1 - q.y, dbar2_z);
-    // Third derivative: the z-row fixes ξ₂, the x, y rows d̄⁽³⁾ˣʸ.
-    let s = rr_t * jet[3] + m1 * dbar2 * 3.0 + m2 * dbar1 * 3.0 + m3 * dbar0;
-    let u = d * x0.omega_body.cross(&Vector3::z()) * xi1;
-    let dbar3_z = -lz1 * dbar2_z - lz0 * dbar1.z;
-    let xi2 = (s.z + dbar3_z - u.z) / dz.z;
-    let dbar3 = Vector3::new(u.x + dz.x * xi2 - s.x, u.y + dz.y * xi2 - s.y, dbar3_z);
-    let lateral = |i: usize| {
-        linear_ode_solution::<4>(
-            gains.lateral()[i].coefficients(),
-            &[dbar0[i], dbar1[i], dbar2[i], dbar3[i]],
-            t,
-        )[0]
-    };
-    Vector3::new(
-        lateral(0),
-        lateral(1),
-        linear_ode_solution::<2>(gains.along().coefficients(), &[dbar0.z, dbar1.z], t)[0],
-    )
+    // The plain orders (2 along, 4 across) are the integral oracle without the integral.
+    let along = gains.along().coefficients();
+    let lateral = [
+        gains.lateral()[0].coefficients(),
+        gains.lateral()[1].coefficients(),
+    ];
+    designed_quasi_static_integral_error(along, [lateral[0], lateral[1]], x0, r0, t)
 }
 
 /// x(t) of a designed error ODE given as its coefficients, lowest first (any order 2…5), from
