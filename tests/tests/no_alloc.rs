@@ -1,6 +1,7 @@
 //! The hot paths allocate nothing: with a counting global allocator installed in this test binary,
-//! a controller evaluation (the moving-frame laws, regular and singular; the Lee, inertial, Euler,
-//! Mellinger and Brescianini baselines), a plant derivative (Σ, with drag in wind and turbulence,
+//! a controller evaluation (the moving-frame laws, regular and singular, and their integral variants
+//! with both estimates; the Lee (plain and integral), inertial, Euler, Mellinger and Brescianini
+//! baselines), a plant derivative (Σ, with drag in wind and turbulence,
 //! with motor lag and saturating rotors, with an external-wrench hook), a reference sample (every
 //! primitive, minimum-snap, every heading strategy), an RK4 step of the plant and a continuous-time
 //! closed-loop RK4 step make zero heap allocations; and a whole simulation allocates the same small
@@ -19,9 +20,11 @@ use std::cell::Cell;
 use std::convert::Infallible;
 
 use aerobat_control::{
-    BrescianiniController, BrescianiniGains, DynamicFeedback, DynamicGains, EulerCascade,
-    EulerGains, InertialQuasiStatic, LeeController, LeeGains, MellingerController, MellingerGains,
-    MellingerState, QuasiStaticFeedback, QuasiStaticGains,
+    BrescianiniController, BrescianiniGains, DynamicFeedback, DynamicGains, Estimator,
+    EstimatorKind, EulerCascade, EulerGains, InertialQuasiStatic, IntegralDynamicFeedback,
+    IntegralDynamicGains, IntegralGains, IntegralLee, IntegralQuasiStaticFeedback,
+    IntegralQuasiStaticGains, LeeController, LeeGains, MellingerController, MellingerGains,
+    MellingerState, Pole, QuasiStaticFeedback, QuasiStaticGains,
 };
 use aerobat_core::{
     Controller, Plant, Reference, ReferenceSample, RigidBodyState, Wrench, standard_gravity,
@@ -163,6 +166,37 @@ fn controller_evaluation_does_not_allocate() {
     let brescianini = BrescianiniController::new(params(), BrescianiniGains::default());
     assert!(brescianini.evaluate(0.7, &x, &(), &r).is_ok());
     assert_no_allocation("Brescianini", || brescianini.evaluate(0.7, &x, &(), &r));
+    // The integral laws with both estimates (their states from `initial_state`, so consistent).
+    let p = |n: usize| vec![Pole::Real(-1.5); n];
+    let estimator = Estimator::new(EstimatorKind::Both, &p(2)).expect("estimator poles");
+    let integral_dynamic = IntegralDynamicFeedback::new(
+        params(),
+        IntegralDynamicGains::from_poles(&p(5), &p(3)).expect("poles"),
+    )
+    .with_estimator(estimator);
+    let z = integral_dynamic.initial_state(0.7, &x, &r);
+    assert!(integral_dynamic.evaluate(0.7, &x, &z, &r).is_ok());
+    assert_no_allocation("integral dynamic feedback with estimator", || {
+        integral_dynamic.evaluate(0.7, &x, &z, &r)
+    });
+    let integral_quasi_static = IntegralQuasiStaticFeedback::new(
+        params(),
+        IntegralQuasiStaticGains::from_poles(&p(3), &p(5), &p(3)).expect("poles"),
+    )
+    .with_estimator(estimator);
+    let z = integral_quasi_static.initial_state(0.7, &x, &r);
+    assert!(integral_quasi_static.evaluate(0.7, &x, &z, &r).is_ok());
+    assert_no_allocation("integral quasi-static feedback with estimator", || {
+        integral_quasi_static.evaluate(0.7, &x, &z, &r)
+    });
+    let integral_lee = IntegralLee::new(
+        params(),
+        IntegralGains::<2, 3>::from_poles(&p(3)).expect("poles"),
+        *LeeGains::default().attitude(),
+    );
+    let z = integral_lee.initial_state(0.7, &x, &r);
+    assert!(integral_lee.evaluate(0.7, &x, &z, &r).is_ok());
+    assert_no_allocation("integral Lee", || integral_lee.evaluate(0.7, &x, &z, &r));
     // The error paths too: free fall (ξ₁ = 0), thrust axis antipodal (dynamic) and orthogonal
     // (quasi-static) to the reference.
     let free_fall = Vector2::zeros();
