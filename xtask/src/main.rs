@@ -104,9 +104,12 @@ const STEPS: &[Step] = &[
         name: "doc",
         slow: true,
         run: |root| {
-            // One crate at a time in layer order, then the rest: rustdoc links to a dependency
-            // only if that dependency's docs already exist, so a parallel build renders some
-            // links literally depending on which crate finished first.
+            // One crate at a time, each after the crates it depends on, and no `--workspace`
+            // pass: rustdoc links to a dependency only if that dependency's docs exist when it
+            // starts, and cargo deletes a crate's docs before regenerating them, so a parallel
+            // pass (which on a clean clone re-documents every crate, its features differing
+            // from the single-crate passes) renders some links literally depending on which
+            // crate finished first.
             for krate in DOC_ORDER {
                 cargo(
                     root,
@@ -114,11 +117,6 @@ const STEPS: &[Step] = &[
                     &[("RUSTDOCFLAGS", "-D warnings")],
                 )?;
             }
-            cargo(
-                root,
-                &["doc", "--workspace", "--no-deps"],
-                &[("RUSTDOCFLAGS", "-D warnings")],
-            )?;
             let literal = literal_links(&root.join("target").join("doc"))?;
             if literal.is_empty() {
                 Ok(())
@@ -167,8 +165,8 @@ const STEPS: &[Step] = &[
     },
 ];
 
-/// The library crates, each after the crates it depends on.
-const DOC_ORDER: [&str; 7] = [
+/// Every workspace member, each after the crates it depends on.
+const DOC_ORDER: [&str; 10] = [
     "aerobat-so3",
     "aerobat-core",
     "aerobat-flat",
@@ -176,6 +174,9 @@ const DOC_ORDER: [&str; 7] = [
     "aerobat-plant",
     "aerobat-sim",
     "aerobat",
+    "aerobat-ffi",
+    "aerobat-tests",
+    "xtask",
 ];
 
 /// Intra-doc links that rustdoc resolved but could not turn into a URL (an item of a dependency

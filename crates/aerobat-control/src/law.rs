@@ -19,8 +19,8 @@ use crate::dynamic::DynamicFeedback;
 use crate::error::ControlDesignError;
 use crate::gains::{DEFAULT_POLE, DynamicGains, Pole, QuasiStaticGains, ScalarGains};
 use crate::integral::{
-    DEFAULT_ESTIMATOR_POLE, Estimator, EstimatorKind, IntegralDynamicFeedback,
-    IntegralDynamicGains, IntegralGains, IntegralQuasiStaticFeedback, IntegralQuasiStaticGains,
+    Estimator, EstimatorKind, IntegralDynamicFeedback, IntegralDynamicGains, IntegralGains,
+    IntegralQuasiStaticFeedback, IntegralQuasiStaticGains,
 };
 use crate::quasi_static::QuasiStaticFeedback;
 
@@ -294,8 +294,9 @@ pub struct EstimatorConfig {
     pub poles: Vec<Pole>,
 }
 
+#[cfg(feature = "serde")]
 fn default_estimator_poles() -> Vec<Pole> {
-    vec![Pole::Real(DEFAULT_ESTIMATOR_POLE); 2]
+    vec![Pole::Real(crate::integral::DEFAULT_ESTIMATOR_POLE); 2]
 }
 
 impl EstimatorConfig {

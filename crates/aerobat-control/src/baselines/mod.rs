@@ -45,8 +45,6 @@ use nalgebra::Vector3;
 use crate::error::ControlDesignError;
 use crate::gains::ScalarGains;
 use crate::thresholds::DEFAULT_FREE_FALL_THRESHOLD;
-#[cfg(not(feature = "std"))]
-use nalgebra::{ComplexField as _, RealField as _};
 
 /// The default double pole of the baselines' attitude loops, rad/s: ω_n = 15 rad/s with
 /// damping 1, ten times the translational bandwidth.
