@@ -54,6 +54,18 @@ const RULES: &[Rule] = &[
         external_only: None,
     },
     Rule {
+        krate: "aerobat-scenario",
+        internal: &[
+            "aerobat-so3",
+            "aerobat-core",
+            "aerobat-flat",
+            "aerobat-control",
+            "aerobat-plant",
+            "aerobat-sim",
+        ],
+        external_only: None,
+    },
+    Rule {
         krate: "aerobat",
         internal: &[
             "aerobat-so3",
@@ -62,6 +74,7 @@ const RULES: &[Rule] = &[
             "aerobat-control",
             "aerobat-plant",
             "aerobat-sim",
+            "aerobat-scenario",
         ],
         external_only: None,
     },

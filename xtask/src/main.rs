@@ -166,13 +166,14 @@ const STEPS: &[Step] = &[
 ];
 
 /// Every workspace member, each after the crates it depends on.
-const DOC_ORDER: [&str; 10] = [
+const DOC_ORDER: [&str; 11] = [
     "aerobat-so3",
     "aerobat-core",
     "aerobat-flat",
     "aerobat-control",
     "aerobat-plant",
     "aerobat-sim",
+    "aerobat-scenario",
     "aerobat",
     "aerobat-ffi",
     "aerobat-tests",

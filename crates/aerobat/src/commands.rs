@@ -6,12 +6,12 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use aerobat_sim::{Campaign, Percentiles, RunReport};
-use nalgebra::Vector3;
+use aerobat_scenario::campaign::CampaignStats;
+use aerobat_sim::Campaign;
 
 use crate::output::{self, CompareRow, CsvAndPlotSink, OutputError, Summary};
 use crate::plot::{self, CompareSeries, PlotInfo};
-use crate::run::{Overrides, Perturbation, Prepared};
+use crate::run::{Overrides, Prepared};
 use crate::scenario::{BUILTIN, ControllerKind, Scenario, ScenarioError};
 use crate::view::{Scene, Track};
 use crate::{pose, replay};
@@ -358,6 +358,10 @@ pub const MAX_THREADS: usize = 256;
 /// in memory whatever `--runs` is, and how much is lost to a kill -9.
 const CAMPAIGN_CHUNK: usize = 256;
 
+pub use aerobat_scenario::campaign::{
+    CampaignRun, CampaignSummary, PercentileSummary, RUNS_COLUMNS,
+};
+
 /// Campaign settings from the command line.
 #[derive(Debug, Clone, Default)]
 pub struct CampaignOptions {
@@ -370,121 +374,6 @@ pub struct CampaignOptions {
     /// Set (e.g. by a signal handler) to stop the campaign: the runs finished so far are
     /// written, and the summary says `"interrupted": true`.
     pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
-}
-
-/// One run of a campaign, as written to `runs.csv`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CampaignRun {
-    /// Run index.
-    pub index: usize,
-    /// Its perturbation.
-    pub perturbation: Perturbation,
-    /// Its report.
-    pub report: RunReport,
-    /// Completed with a final error below `campaign.success_error`.
-    pub success: bool,
-}
-
-/// The statistics of a campaign (`campaign.json`).
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct CampaignSummary {
-    /// Scenario.
-    pub scenario: String,
-    /// Controller.
-    pub controller: String,
-    /// Runs.
-    pub runs: usize,
-    /// Master seed.
-    pub seed: u64,
-    /// Runs that reached their end.
-    pub completed: usize,
-    /// Completed runs with a final error below `success_error`.
-    pub successes: usize,
-    /// successes / runs.
-    pub success_rate: f64,
-    /// The runs asked for (equal to `runs` unless interrupted).
-    pub runs_requested: usize,
-    /// Stopped by a signal before every run was done: the statistics are over the `runs` that
-    /// finished (runs 0..runs, in index order).
-    pub interrupted: bool,
-    /// The success threshold, m.
-    pub success_error: f64,
-    /// Percentiles of the max position error over completed runs, m.
-    pub max_position_error: Option<PercentileSummary>,
-    /// Percentiles of the final position error, m.
-    pub final_position_error: Option<PercentileSummary>,
-    /// Percentiles of the RMS position error, m.
-    pub rms_position_error: Option<PercentileSummary>,
-    /// Percentiles of the saturated time, s.
-    pub saturated_time: Option<PercentileSummary>,
-    /// Wall time, s.
-    pub wall_time_s: f64,
-}
-
-/// Order statistics (nearest-rank percentiles).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct PercentileSummary {
-    /// Smallest.
-    pub min: f64,
-    /// Median.
-    pub p50: f64,
-    /// 90th percentile.
-    pub p90: f64,
-    /// 99th percentile.
-    pub p99: f64,
-    /// Largest.
-    pub max: f64,
-    /// Mean.
-    pub mean: f64,
-}
-
-impl From<Percentiles> for PercentileSummary {
-    fn from(p: Percentiles) -> Self {
-        Self {
-            min: p.min,
-            p50: p.p50,
-            p90: p.p90,
-            p99: p.p99,
-            max: p.max,
-            mean: p.mean,
-        }
-    }
-}
-
-impl CampaignSummary {
-    /// A few lines for a person.
-    #[must_use]
-    pub fn human(&self) -> String {
-        let line = |name: &str, p: &Option<PercentileSummary>, unit: &str| match p {
-            Some(p) => format!(
-                "  {name:<15} p50 {} · p90 {} · p99 {} · max {} {unit}\n",
-                output::short(p.p50),
-                output::short(p.p90),
-                output::short(p.p99),
-                output::short(p.max)
-            ),
-            None => format!("  {name:<15} n/a (no run completed)\n"),
-        };
-        let mut s = format!(
-            "{} campaign with the {} controller: {} runs (seed {})\n",
-            self.scenario, self.controller, self.runs, self.seed
-        );
-        s.push_str(&format!(
-            "  completed       {}/{} · success (final error < {} m) {}/{} = {:.1} %\n",
-            self.completed,
-            self.runs,
-            self.success_error,
-            self.successes,
-            self.runs,
-            100.0 * self.success_rate
-        ));
-        s.push_str(&line("max error", &self.max_position_error, "m"));
-        s.push_str(&line("RMS error", &self.rms_position_error, "m"));
-        s.push_str(&line("final error", &self.final_position_error, "m"));
-        s.push_str(&line("saturated", &self.saturated_time, "s"));
-        s.push_str(&format!("  wall time       {:.2} s\n", self.wall_time_s));
-        s
-    }
 }
 
 /// `aerobat campaign`: Monte Carlo over the scenario's `[campaign]` perturbations; writes
@@ -549,47 +438,21 @@ pub fn campaign(
     };
     campaign
         .for_each_in_order(
-            |index, rng| {
-                // The generator's type is the campaign's; the draws are aerobat-sim's helpers.
-                use aerobat_sim::random::{in_ball, relative, uniform};
-                let perturbation = Perturbation {
-                    mass_scale: relative(rng, 1.0, spec.mass),
-                    inertia_scale: relative(rng, 1.0, spec.inertia),
-                    arm_length_scale: relative(rng, 1.0, spec.arm_length),
-                    torque_coefficient_scale: relative(rng, 1.0, spec.torque_coefficient),
-                    position: in_ball(rng, spec.initial_position),
-                    velocity: in_ball(rng, spec.initial_velocity),
-                    delta: uniform(rng, -spec.initial_delta, spec.initial_delta),
-                    tilt: uniform(rng, 0.0, spec.initial_tilt),
-                    tilt_azimuth: uniform(rng, 0.0, std::f64::consts::TAU),
-                    wind: if spec.wind > 0.0 {
-                        in_ball(rng, spec.wind)
-                    } else {
-                        Vector3::zeros()
-                    },
-                };
+            |index, _rng| {
                 // A run that starts after a stop request is skipped (it is never written).
                 if stopped(options.stop.as_deref()) {
                     return None;
                 }
-                let report = prepared.run_perturbed(&perturbation, &mut ());
-                let success = report.is_completed()
-                    && report
-                        .metrics
-                        .is_some_and(|m| m.final_position_error < spec.success_error);
-                Some(CampaignRun {
-                    index,
-                    perturbation,
-                    report,
-                    success,
-                })
+                // Drawn from the campaign's own generator for `index` (`run_rng(seed, index)`).
+                Some(aerobat_scenario::campaign::run(&prepared, seed, index))
             },
             CAMPAIGN_CHUNK,
             |_, run| {
                 let Some(run) = run else {
                     return Ok(false);
                 };
-                write_run(&mut csv, &run).map_err(|e| OutputError::io(&csv_path, e))?;
+                csv.write_record(run.record())
+                    .map_err(|e| OutputError::io(&csv_path, e))?;
                 stats.add(&run);
                 Ok::<_, OutputError>(!stopped(options.stop.as_deref()))
             },
@@ -598,131 +461,13 @@ pub fn campaign(
         .map_err(|e| ScenarioError::invalid("--threads", e.to_string()))??;
     // Runs 0..stats.runs are written; a stop leaves fewer than asked.
     let wall = start.elapsed().as_secs_f64();
-    let done = stats.runs;
-    let interrupted = done < runs;
-    let successes = stats.successes;
-    let summary = CampaignSummary {
-        scenario: prepared.scenario.name.clone(),
-        controller: prepared.controller.name().to_string(),
-        runs: done,
-        seed,
-        completed: stats.completed,
-        successes,
-        success_rate: if done == 0 {
-            0.0
-        } else {
-            successes as f64 / done as f64
-        },
-        runs_requested: runs,
-        interrupted,
-        success_error: spec.success_error,
-        max_position_error: Percentiles::from_values(&stats.max_position_error).map(Into::into),
-        final_position_error: Percentiles::from_values(&stats.final_position_error).map(Into::into),
-        rms_position_error: Percentiles::from_values(&stats.rms_position_error).map(Into::into),
-        saturated_time: Percentiles::from_values(&stats.saturated_time).map(Into::into),
-        wall_time_s: wall,
-    };
+    let summary = stats.summary(&prepared, seed, runs, wall);
     let pending = csv
         .into_inner()
         .map_err(|e| OutputError::io(&csv_path, e.error()))?;
     pending.commit()?;
     output::write_json(&dir.join("campaign.json"), &summary)?;
     Ok((summary, dir))
-}
-
-/// What the summary of a campaign needs from its runs: counts, and the four summarized metrics
-/// of every completed run (for exact percentiles).
-#[derive(Debug, Default)]
-struct CampaignStats {
-    runs: usize,
-    completed: usize,
-    successes: usize,
-    max_position_error: Vec<f64>,
-    final_position_error: Vec<f64>,
-    rms_position_error: Vec<f64>,
-    saturated_time: Vec<f64>,
-}
-
-impl CampaignStats {
-    fn add(&mut self, run: &CampaignRun) {
-        self.runs += 1;
-        self.successes += usize::from(run.success);
-        if run.report.is_completed()
-            && let Some(m) = run.report.metrics
-        {
-            self.completed += 1;
-            self.max_position_error.push(m.max_position_error);
-            self.final_position_error.push(m.final_position_error);
-            self.rms_position_error.push(m.rms_position_error);
-            self.saturated_time.push(m.saturated_time);
-        }
-    }
-}
-
-/// The columns of `runs.csv`.
-pub const RUNS_COLUMNS: [&str; 23] = [
-    "run",
-    "status",
-    "success",
-    "failed_at",
-    "cause",
-    "mass_scale",
-    "inertia_scale",
-    "arm_length_scale",
-    "torque_coefficient_scale",
-    "dx0_extra",
-    "dy0_extra",
-    "dz0_extra",
-    "delta0_extra",
-    "tilt0_extra",
-    "wind_x",
-    "wind_y",
-    "wind_z",
-    "max_position_error",
-    "rms_position_error",
-    "final_position_error",
-    "min_free_fall_margin",
-    "min_singularity_margin",
-    "saturated_time",
-];
-
-/// Writes one run's line of `runs.csv` (columns [`RUNS_COLUMNS`]).
-fn write_run<W: std::io::Write>(w: &mut csv::Writer<W>, r: &CampaignRun) -> csv::Result<()> {
-    let q = &r.perturbation;
-    let m = r.report.metrics.as_ref();
-    let f = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
-    let e = r.report.error();
-    let record = [
-        r.index.to_string(),
-        if r.report.is_completed() {
-            "completed"
-        } else {
-            "failed"
-        }
-        .to_string(),
-        r.success.to_string(),
-        f(e.and_then(|e| e.stage_t())),
-        e.map_or(String::new(), ToString::to_string),
-        q.mass_scale.to_string(),
-        q.inertia_scale.to_string(),
-        q.arm_length_scale.to_string(),
-        q.torque_coefficient_scale.to_string(),
-        q.position.x.to_string(),
-        q.position.y.to_string(),
-        q.position.z.to_string(),
-        q.delta.to_string(),
-        q.tilt.to_string(),
-        q.wind.x.to_string(),
-        q.wind.y.to_string(),
-        q.wind.z.to_string(),
-        f(m.map(|m| m.max_position_error)),
-        f(m.map(|m| m.rms_position_error)),
-        f(m.map(|m| m.final_position_error)),
-        f(m.map(|m| m.min_free_fall_margin)),
-        f(m.map(|m| m.min_singularity_margin)),
-        f(m.map(|m| m.saturated_time)),
-    ];
-    w.write_record(record)
 }
 
 /// `aerobat list`: one line per built-in scenario and per controller kind.

@@ -6,13 +6,13 @@
 //! moving-frame feedbacks and gain design), [`plant`] (the quadrotor model) and [`sim`]
 //! (closed-loop simulation) — and the vocabulary types of `aerobat-core` (e.g.
 //! [`RigidBodyState`], [`ReferenceSample`], [`Wrench`], the [`Plant`] and [`Controller`] traits)
-//! at the top level. The CLI's own layers are public too: [`scenario`] (TOML scenario files and
-//! the built-in scenarios), [`run`] (building and running a scenario), [`output`] (trace CSV,
-//! summary JSON, tables), [`plot`] (SVG figures), and the 3-D pictures: [`view`] (the
-//! `[output]` table, the scene and its camera), [`pose`] (`pose.svg`, the paper's Fig. 4) and
+//! at the top level. The CLI's own layers are public too: [`scenario`] (the crate
+//! `aerobat-scenario`: scenario files, the built-in scenarios, building and running a scenario
+//! ([`run`]), summaries and campaign runs), [`output`] (trace CSV, summary JSON, tables),
+//! [`plot`] (SVG figures), and the 3-D pictures: [`view`] (the scene and its camera), [`pose`] (`pose.svg`, the paper's Fig. 4) and
 //! [`replay`] (`replay.html`, the animated page), behind the default `cli` feature: with
 //! `default-features = false` the crate is the re-exports alone and builds none of the CLI's
-//! dependencies (clap, plotters, toml, csv, indicatif, anyhow, serde).
+//! dependencies (aerobat-scenario, clap, plotters, toml, csv, indicatif, anyhow, serde).
 //!
 //! # Example
 //! ```
@@ -50,10 +50,14 @@ pub mod plot;
 pub mod pose;
 #[cfg(feature = "cli")]
 pub mod replay;
+/// The scenario library (schema, built-ins, running, summaries, campaign runs), re-exported
+/// at the CLI's old paths: `aerobat::scenario` is the crate `aerobat_scenario`.
 #[cfg(feature = "cli")]
-pub mod run;
+#[doc(inline)]
+pub use aerobat_scenario as scenario;
 #[cfg(feature = "cli")]
-pub mod scenario;
+#[doc(no_inline)]
+pub use aerobat_scenario::run;
 #[cfg(feature = "cli")]
 pub mod view;
 

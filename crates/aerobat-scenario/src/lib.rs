@@ -1,17 +1,38 @@
-//! Scenarios: what to fly, with which vehicle and controller, and how to simulate it — loaded
-//! from TOML (the schema of `docs/scenario-format.md`) or from the built-in
-//! scenarios under `crates/aerobat/scenarios/` (embedded in the binary).
+//! aerobat-scenario: everything between a scenario and the numbers a flight produces, without
+//! files, terminal or plots — the library the `aerobat` CLI and the Python package share.
+//! A scenario (what to fly, with which vehicle and controller, how to simulate it) is loaded
+//! from a built-in name or a TOML file ([`Scenario::resolve`]), TOML text
+//! ([`Scenario::from_toml_str`]) or any serde format ([`Scenario::from_deserializer`]), the
+//! schema of `docs/scenario-format.md`; the built-in scenarios are the files of
+//! `crates/aerobat-scenario/scenarios/`, embedded with `include_str!`. Loading fails with a
+//! [`ScenarioError`] that names the key path (syntax, schema — unknown keys, wrong types —, and
+//! the physical validation of every value). [`run::Prepared`] plans a validated [`Scenario`]
+//! into the reference, the law and the plant, and runs it into any
+//! [`TraceSink`](aerobat_sim::TraceSink); [`Summary`] is what `summary.json` holds, and [`fly`]
+//! does all three. [`campaign`] is the Monte Carlo campaign one run at a time
+//! ([`campaign::run`]: run k alone) and its aggregation ([`campaign::CampaignStats`]: shards
+//! merge bit-identically).
 //!
-//! Loading is three steps, each of which fails with a [`ScenarioError`] that names the key
-//! path: TOML syntax, the schema (unknown keys, wrong types; serde with `deny_unknown_fields`),
-//! and the physical validation of every value (finite, positive, consistent). The result is a
-//! [`Scenario`] of plain validated data; [`crate::run::Prepared`] turns it into the plant,
-//! controller and reference objects (which may fail for reasons only planning reveals, e.g. a
-//! reference in free fall — also reported with the key path).
+//! # Example
+//! ```
+//! use aerobat_scenario::{Scenario, run::Overrides};
+//! let summary = aerobat_scenario::fly(
+//!     &Scenario::resolve("hover")?,
+//!     Overrides { duration: Some(0.5), ..Overrides::default() },
+//!     &mut (),
+//! )?;
+//! assert!(summary.is_completed());
+//! assert!(summary.final_position_error.unwrap() < 1.3);
+//! # Ok::<(), aerobat_scenario::ScenarioError>(())
+//! ```
 
 mod builtin;
+pub mod campaign;
 mod error;
+pub mod pictures;
 pub mod raw;
+pub mod run;
+mod summary;
 mod validate;
 
 use std::path::Path;
@@ -22,6 +43,9 @@ use nalgebra::{Matrix3, Vector3};
 pub use aerobat_control::{ControllerConfig, ControllerKind, Pole};
 pub use builtin::{BUILTIN, Builtin, builtin};
 pub use error::ScenarioError;
+pub use pictures::OutputSpec;
+pub use run::{Overrides, Perturbation, Prepared};
+pub use summary::{Failure, IntegralSummary, Summary, fly, is_interrupted, short};
 pub(crate) use validate::controller_error;
 pub use validate::{DEFAULT_DT, MASS_RANGE_KG, MAX_STEPS};
 
@@ -303,11 +327,11 @@ pub struct CampaignSpec {
 ///
 /// # Example
 /// ```
-/// use aerobat::scenario::Scenario;
+/// use aerobat_scenario::Scenario;
 /// let s = Scenario::from_toml_str("[trajectory]\nkind = \"hover\"\nposition = [0, 0, 1]\n")?;
 /// assert_eq!(s.vehicle.mass, 0.8);
 /// assert_eq!(s.simulation.dt, 1e-3);
-/// # Ok::<(), aerobat::scenario::ScenarioError>(())
+/// # Ok::<(), aerobat_scenario::ScenarioError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
@@ -336,7 +360,7 @@ pub struct Scenario {
     /// Campaign perturbations.
     pub campaign: CampaignSpec,
     /// How the flight is pictured (`[output]`).
-    pub output: crate::view::OutputSpec,
+    pub output: OutputSpec,
 }
 
 /// `v` with at most three decimals, trailing zeros dropped (1.2247 → "1.225", 2.0 → "2").
@@ -360,9 +384,9 @@ impl Scenario {
     ///
     /// # Example
     /// ```
-    /// let s = aerobat::scenario::Scenario::resolve("hover")?;
+    /// let s = aerobat_scenario::Scenario::resolve("hover")?;
     /// assert!(s.summary().contains("1.225 m offset"), "{}", s.summary());
-    /// # Ok::<(), aerobat::scenario::ScenarioError>(())
+    /// # Ok::<(), aerobat_scenario::ScenarioError>(())
     /// ```
     #[must_use]
     pub fn summary(&self) -> String {
@@ -467,7 +491,7 @@ impl Scenario {
     ///
     /// # Example
     /// ```
-    /// use aerobat::scenario::{Scenario, ScenarioError};
+    /// use aerobat_scenario::{Scenario, ScenarioError};
     /// let err = Scenario::from_toml_str("[trajectory]\nkind = \"hover\"\n[vehicle]\nmass = -1\n").unwrap_err();
     /// assert_eq!(err.path(), Some("vehicle.mass"));
     /// ```
@@ -477,16 +501,39 @@ impl Scenario {
         validate::scenario(file)
     }
 
+    /// Deserializes and validates a scenario from any serde format whose data has the shape of
+    /// the TOML file (tables as maps, arrays as sequences; e.g. JSON, or a Python dict through
+    /// pythonize). A schema error names the key path as a TOML error does.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_scenario::Scenario;
+    /// let json = r#"{"trajectory": {"kind": "hover"}, "vehicle": {"mass": 1.2}}"#;
+    /// let s = Scenario::from_deserializer(&mut serde_json::Deserializer::from_str(json))?;
+    /// assert_eq!(s.vehicle.mass, 1.2);
+    /// let bad = r#"{"trajectory": {"kind": "hover"}, "vehicle": {"mas": 1.2}}"#;
+    /// let err = Scenario::from_deserializer(&mut serde_json::Deserializer::from_str(bad));
+    /// assert_eq!(err.unwrap_err().path(), Some("vehicle.mas"));
+    /// # Ok::<(), aerobat_scenario::ScenarioError>(())
+    /// ```
+    pub fn from_deserializer<'de, D: serde::Deserializer<'de>>(
+        deserializer: D,
+    ) -> Result<Self, ScenarioError> {
+        let file: raw::ScenarioFile =
+            serde_path_to_error::deserialize(deserializer).map_err(|e| error::from_serde(&e))?;
+        validate::scenario(file)
+    }
+
     /// Reads and validates a scenario file; the name defaults to the file stem.
     ///
     /// # Example
     /// ```
-    /// use aerobat::scenario::Scenario;
+    /// use aerobat_scenario::Scenario;
     /// let path = std::env::temp_dir().join("aerobat-doc-my-hover.toml");
     /// std::fs::write(&path, "[trajectory]\nkind = \"hover\"\n").unwrap();
     /// assert_eq!(Scenario::from_path(&path)?.name, "aerobat-doc-my-hover");
     /// # std::fs::remove_file(&path).ok();
-    /// # Ok::<(), aerobat::scenario::ScenarioError>(())
+    /// # Ok::<(), aerobat_scenario::ScenarioError>(())
     /// ```
     pub fn from_path(path: &Path) -> Result<Self, ScenarioError> {
         let src = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
@@ -507,9 +554,9 @@ impl Scenario {
     ///
     /// # Example
     /// ```
-    /// let paper = aerobat::scenario::Scenario::resolve("paper")?;
+    /// let paper = aerobat_scenario::Scenario::resolve("paper")?;
     /// assert_eq!(paper.name, "paper");
-    /// # Ok::<(), aerobat::scenario::ScenarioError>(())
+    /// # Ok::<(), aerobat_scenario::ScenarioError>(())
     /// ```
     pub fn resolve(name_or_path: &str) -> Result<Self, ScenarioError> {
         if let Some(b) = builtin(name_or_path) {

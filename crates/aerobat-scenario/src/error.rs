@@ -55,7 +55,7 @@ pub enum ScenarioError {
 
 impl ScenarioError {
     /// An [`ScenarioError::Invalid`] for `path`.
-    pub(crate) fn invalid(path: impl Into<String>, reason: impl Into<String>) -> Self {
+    pub fn invalid(path: impl Into<String>, reason: impl Into<String>) -> Self {
         Self::Invalid {
             path: path.into(),
             reason: reason.into(),
@@ -105,6 +105,22 @@ pub(crate) fn from_toml(src: &str, err: &toml::de::Error) -> ScenarioError {
     ScenarioError::Key {
         path,
         message: humanize(err.message()),
+    }
+}
+
+/// Maps a schema error of any serde format to a [`ScenarioError::Key`] naming the key path
+/// that `serde_path_to_error` tracked.
+pub(crate) fn from_serde<E: core::fmt::Display>(
+    err: &serde_path_to_error::Error<E>,
+) -> ScenarioError {
+    let path = err.path().to_string();
+    ScenarioError::Key {
+        path: if path == "." {
+            "<root>".to_string()
+        } else {
+            path
+        },
+        message: humanize(&err.inner().to_string()),
     }
 }
 

@@ -1,4 +1,4 @@
-//! The built-in scenarios: the TOML files of `crates/aerobat/scenarios/`, embedded in the
+//! The built-in scenarios: the TOML files of `crates/aerobat-scenario/scenarios/`, embedded in the
 //! binary with `include_str!` so that `aerobat fly paper` works from any directory, and so that
 //! the files users copy and edit are exactly what the built-ins run.
 
@@ -19,9 +19,9 @@ impl Builtin {
     ///
     /// # Example
     /// ```
-    /// let s = aerobat::scenario::builtin("loop").unwrap().scenario()?;
+    /// let s = aerobat_scenario::builtin("loop").unwrap().scenario()?;
     /// assert_eq!(s.name, "loop");
-    /// # Ok::<(), aerobat::scenario::ScenarioError>(())
+    /// # Ok::<(), aerobat_scenario::ScenarioError>(())
     /// ```
     pub fn scenario(&self) -> Result<Scenario, ScenarioError> {
         Scenario::from_toml_str(self.toml)
@@ -32,35 +32,35 @@ impl Builtin {
 pub const BUILTIN: [Builtin; 8] = [
     Builtin {
         name: "paper",
-        toml: include_str!("../../scenarios/paper.toml"),
+        toml: include_str!("../scenarios/paper.toml"),
     },
     Builtin {
         name: "paper-integral",
-        toml: include_str!("../../scenarios/paper-integral.toml"),
+        toml: include_str!("../scenarios/paper-integral.toml"),
     },
     Builtin {
         name: "loop",
-        toml: include_str!("../../scenarios/loop.toml"),
+        toml: include_str!("../scenarios/loop.toml"),
     },
     Builtin {
         name: "barrel-roll",
-        toml: include_str!("../../scenarios/barrel-roll.toml"),
+        toml: include_str!("../scenarios/barrel-roll.toml"),
     },
     Builtin {
         name: "figure-eight",
-        toml: include_str!("../../scenarios/figure-eight.toml"),
+        toml: include_str!("../scenarios/figure-eight.toml"),
     },
     Builtin {
         name: "waypoints",
-        toml: include_str!("../../scenarios/waypoints.toml"),
+        toml: include_str!("../scenarios/waypoints.toml"),
     },
     Builtin {
         name: "heading-flip",
-        toml: include_str!("../../scenarios/heading-flip.toml"),
+        toml: include_str!("../scenarios/heading-flip.toml"),
     },
     Builtin {
         name: "hover",
-        toml: include_str!("../../scenarios/hover.toml"),
+        toml: include_str!("../scenarios/hover.toml"),
     },
 ];
 
@@ -68,8 +68,8 @@ pub const BUILTIN: [Builtin; 8] = [
 ///
 /// # Example
 /// ```
-/// assert!(aerobat::scenario::builtin("paper").is_some());
-/// assert!(aerobat::scenario::builtin("nope").is_none());
+/// assert!(aerobat_scenario::builtin("paper").is_some());
+/// assert!(aerobat_scenario::builtin("nope").is_none());
 /// ```
 #[must_use]
 pub fn builtin(name: &str) -> Option<&'static Builtin> {

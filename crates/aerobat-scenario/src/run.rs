@@ -24,9 +24,7 @@ use aerobat_plant::{DrydenParams, MotorLag, Quadrotor, QuadrotorParams, VehicleS
 use aerobat_sim::{Integrator, NoiseConfig, RunReport, SimConfig, SimError, Simulation, TraceSink};
 use nalgebra::{Rotation3, Unit, Vector3};
 
-use crate::scenario::{
-    ControllerKind, HeadingSpec, Scenario, ScenarioError, Shape, Timing, WindSpec,
-};
+use crate::{ControllerKind, HeadingSpec, Scenario, ScenarioError, Shape, Timing, WindSpec};
 
 /// Command-line overrides of a scenario.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -254,12 +252,12 @@ impl Prepared {
     ///
     /// # Example
     /// ```
-    /// use aerobat::run::{Overrides, Prepared};
-    /// use aerobat::scenario::Scenario;
+    /// use aerobat_scenario::run::{Overrides, Prepared};
+    /// use aerobat_scenario::Scenario;
     /// let p = Prepared::new(Scenario::resolve("hover")?, Overrides::default())?;
     /// assert_eq!(p.config.dt, 1e-3);
     /// assert!((p.initial_state.position_world.x - 1.0).abs() < 1e-15);
-    /// # Ok::<(), aerobat::scenario::ScenarioError>(())
+    /// # Ok::<(), aerobat_scenario::ScenarioError>(())
     /// ```
     pub fn new(scenario: Scenario, overrides: Overrides) -> Result<Self, ScenarioError> {
         let controller = overrides.controller.unwrap_or(scenario.controller.kind);
@@ -289,13 +287,13 @@ impl Prepared {
                 span
             }
         };
-        if duration / dt > crate::scenario::MAX_STEPS {
+        if duration / dt > crate::MAX_STEPS {
             return Err(invalid(
                 "duration",
                 format!(
                     "{duration} s at dt = {dt} s needs {:.3e} steps; at most {:e} are allowed",
                     duration / dt,
-                    crate::scenario::MAX_STEPS
+                    crate::MAX_STEPS
                 ),
             ));
         }
@@ -322,7 +320,7 @@ impl Prepared {
         } = scenario
             .controller
             .build(controller, model)
-            .map_err(|e| crate::scenario::controller_error(&scenario.controller, &e))?;
+            .map_err(|e| crate::controller_error(&scenario.controller, &e))?;
 
         let r0 = reference
             .sample(t0)

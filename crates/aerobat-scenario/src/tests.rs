@@ -163,6 +163,7 @@ fn bad_files_name_the_key() {
             "greater",
         ),
     ];
+    let mut through_json = 0;
     for (extra, path, words) in cases {
         let src = if extra.starts_with("[trajectory]") {
             extra.to_string()
@@ -172,7 +173,39 @@ fn bad_files_name_the_key() {
         let err = error_of(&src);
         assert_eq!(err.path(), Some(*path), "{src:?} gave {err}");
         assert!(err.to_string().contains(words), "{src:?} gave {err}");
+        // The same data in another serde format names the same key (JSON has no NaN or ∞).
+        if let Some(json) = as_json(&src) {
+            let err = Scenario::from_deserializer(&mut serde_json::Deserializer::from_str(&json))
+                .expect_err(&json);
+            assert_eq!(err.path(), Some(*path), "{json} gave {err}");
+            through_json += 1;
+        }
     }
+    assert!(
+        through_json >= cases.len() - 2,
+        "{through_json} cases went through JSON"
+    );
+}
+
+/// `src` as JSON text, when every value has a JSON form.
+fn as_json(src: &str) -> Option<String> {
+    let value: toml::Value = toml::from_str(src).expect("the case is valid TOML");
+    let json = serde_json::to_string(&value).ok()?;
+    (!json.contains("null")).then_some(json)
+}
+
+#[test]
+fn serde_formats_load_like_toml() {
+    for b in &BUILTIN {
+        let from_toml = b.scenario().expect("built-in loads");
+        let json = as_json(b.toml).expect("built-ins have JSON forms");
+        let from_json = Scenario::from_deserializer(&mut serde_json::Deserializer::from_str(&json))
+            .expect("the JSON form loads");
+        assert_eq!(from_json, from_toml, "{}", b.name);
+    }
+    let err = Scenario::from_deserializer(&mut serde_json::Deserializer::from_str("1"))
+        .expect_err("not a table");
+    assert_eq!(err.path(), Some("<root>"), "{err}");
 }
 
 #[test]

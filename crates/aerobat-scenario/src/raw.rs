@@ -39,7 +39,7 @@ pub struct ScenarioFile {
     /// `[campaign]`.
     pub campaign: Option<CampaignFile>,
     /// `[output]`.
-    pub output: Option<crate::view::OutputSpec>,
+    pub output: Option<crate::pictures::OutputSpec>,
 }
 
 /// `[vehicle]`.
