@@ -7,12 +7,12 @@
 
 use aerobat_control::{DynamicFeedback, DynamicGains, QuasiStaticFeedback, QuasiStaticGains};
 use aerobat_core::{
-    ControlError, Controller, Plant, Reference, RigidBodyParams, Singularity, standard_gravity,
+    ControlError, Controller, Reference, RigidBodyParams, Singularity, standard_gravity,
 };
 use aerobat_flat::{FlatReference, Heading, Hover, PaperCycloid, PositionJet, PositionTrajectory};
 use aerobat_plant::{Quadrotor, QuadrotorParams, Wind};
-use aerobat_sim::{SimConfig, SimError, Simulation, TraceRow};
-use aerobat_tests::{Scenario, loop_scenario, paper_scenario};
+use aerobat_sim::{SimError, TraceRow};
+use aerobat_tests::{InitialError, Scenario, fly, loop_scenario, paper_scenario};
 use nalgebra::{Rotation3, Vector3};
 
 fn model() -> RigidBodyParams {
@@ -25,23 +25,6 @@ fn dynamic() -> DynamicFeedback {
 
 fn quasi_static() -> QuasiStaticFeedback {
     QuasiStaticFeedback::new(model(), QuasiStaticGains::default())
-}
-
-fn fly<P: Plant, C: Controller>(
-    plant: P,
-    controller: C,
-    scenario: &Scenario,
-    dt: f64,
-) -> (Vec<TraceRow>, Result<(), SimError>) {
-    let r0 = scenario
-        .reference
-        .sample(scenario.t0)
-        .expect("reference defined at t0");
-    let x0 = scenario.initial_state(&r0);
-    let config = SimConfig::new(dt, scenario.duration).with_t0(scenario.t0);
-    let sim = Simulation::new(plant, controller, &*scenario.reference, x0, config).expect("valid");
-    let (rows, report) = sim.run_collect();
-    (rows, report.result)
 }
 
 struct Flight {
@@ -162,8 +145,7 @@ fn a_singular_set_crossed_between_two_evaluations_is_a_typed_error_not_a_blow_up
         reference: Box::new(hover()),
         t0: 0.0,
         duration: 2.0,
-        position_error: offset,
-        twist: 0.0,
+        error: InitialError::offset(offset, 0.0),
     };
     let inertial = aerobat_control::InertialQuasiStatic::new(model(), QuasiStaticGains::default());
     for (offset, quasi_static_set, inertial_set) in [
@@ -260,8 +242,7 @@ fn dynamic_law_refuses_a_thrust_axis_antipodal_to_the_reference() {
         reference: Box::new(r0),
         t0: 0.0,
         duration: 1.0,
-        position_error: Vector3::zeros(),
-        twist: 0.0,
+        error: InitialError::none(),
     }
     .initial_state(&r0);
     x0.world_from_body *=
@@ -343,7 +324,7 @@ fn quasi_static_feedback_is_invariant_under_yaw_rotations_and_translations() {
     let moved = Scenario {
         name: "paper-moved",
         reference: Box::new(moved_reference),
-        position_error: rotation * base.position_error,
+        error: InitialError::offset(rotation * base.error.position, base.error.twist),
         ..paper_scenario()
     };
     let (a, sa) = fly(Quadrotor::reference(), quasi_static(), &base, 2e-3);

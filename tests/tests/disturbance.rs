@@ -9,10 +9,10 @@ use aerobat_control::{
     IntegralDynamicGains, IntegralGains, IntegralLee, IntegralQuasiStaticFeedback,
     IntegralQuasiStaticGains, LeeController, LeeGains, Pole, QuasiStaticFeedback, QuasiStaticGains,
 };
-use aerobat_core::{Controller, Plant, Reference, RigidBodyParams};
+use aerobat_core::{Controller, RigidBodyParams};
 use aerobat_plant::{Quadrotor, QuadrotorParams, Wind};
-use aerobat_sim::{SimConfig, SimError, Simulation, TraceRow};
-use aerobat_tests::{Scenario, loop_scenario, paper_scenario};
+use aerobat_sim::{SimError, TraceRow};
+use aerobat_tests::{InitialError, Scenario, fly, loop_scenario, paper_scenario};
 use nalgebra::Vector3;
 
 fn model() -> RigidBodyParams {
@@ -39,20 +39,6 @@ fn vehicle(weather: bool) -> Quadrotor {
     )
     .expect("gust");
     Quadrotor::new(params).with_wind(wind)
-}
-
-fn fly<P: Plant, C: Controller>(
-    plant: P,
-    controller: C,
-    scenario: &Scenario,
-    dt: f64,
-) -> (Vec<TraceRow>, Result<(), SimError>) {
-    let r0 = scenario.reference.sample(scenario.t0).expect("t0");
-    let x0 = scenario.initial_state(&r0);
-    let config = SimConfig::new(dt, scenario.duration).with_t0(scenario.t0);
-    let sim = Simulation::new(plant, controller, &*scenario.reference, x0, config).expect("valid");
-    let (rows, report) = sim.run_collect();
-    (rows, report.result)
 }
 
 /// Max |d| over the last third, or the error that stopped the run.
@@ -350,8 +336,7 @@ fn anti_windup_keeps_the_settling_after_saturation_within_twice_the_plain_law() 
         reference: Box::new(reference),
         t0: 0.0,
         duration: 12.0,
-        position_error: Vector3::zeros(),
-        twist: 0.0,
+        error: InitialError::none(),
     };
     let reference_vehicle = Quadrotor::reference();
     let mixer = aerobat_plant::Mixer::new(
@@ -427,8 +412,8 @@ fn campaign_on_paper_with_integral_and_thrust_scale() {
                     Quadrotor::reference().params().mixer().clone(),
                 ));
                 let mut s = paper_scenario();
-                s.position_error += position;
-                s.twist += delta;
+                s.error.position += position;
+                s.error.twist += delta;
                 let (rows, status) = fly(
                     plant,
                     integral_dynamic(-1.5, Some(EstimatorKind::ThrustScale)),

@@ -15,8 +15,10 @@ use aerobat_core::{
 };
 use aerobat_flat::{Circle, FlatReference, Heading};
 use aerobat_so3::{exp, rot_z};
+use aerobat_testkit::{random_vector, seeded};
 use aerobat_tests::linear_ode_solution;
 use nalgebra::{Vector2, Vector3};
+use rand::RngExt;
 
 fn model() -> RigidBodyParams {
     RigidBodyParams::diagonal(0.8, [0.005, 0.005, 0.009]).expect("valid")
@@ -129,32 +131,6 @@ fn the_integral_bound_is_the_steady_state_of_the_cancelled_bias() {
     );
 }
 
-/// A small deterministic generator (SplitMix64) for the sweep.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-    fn vector(&mut self, scale: f64) -> Vector3<f64> {
-        Vector3::new(
-            self.range(-scale, scale),
-            self.range(-scale, scale),
-            self.range(-scale, scale),
-        )
-    }
-    fn index(&mut self, n: usize) -> usize {
-        ((self.next() * n as f64) as usize).min(n - 1)
-    }
-}
-
 #[derive(Debug, Default)]
 struct Tally {
     ok: usize,
@@ -219,58 +195,62 @@ fn no_nan_ever_leaves_an_integral_law() {
         IntegralGains::from_poles(&[Pole::Real(-2.0); 3]).expect("poles"),
         *LeeGains::default().attitude(),
     );
-    let mut rng = Rng(2026);
+    let mut rng = seeded(2026);
     let (mut d, mut q, mut l) = (Tally::default(), Tally::default(), Tally::default());
     let problems = 10_000;
     for i in 0..problems {
         let kind = i % 6;
-        let r = reference.sample(rng.range(0.0, 4.0)).expect("sample");
+        let r = reference
+            .sample(rng.random_range(0.0..4.0))
+            .expect("sample");
         let tilt = if kind == 1 {
-            core::f64::consts::PI - 10f64.powf(rng.range(-9.0, 0.0))
+            core::f64::consts::PI - 10f64.powf(rng.random_range(-9.0..0.0))
         } else {
-            rng.range(0.0, core::f64::consts::PI)
+            rng.random_range(0.0..core::f64::consts::PI)
         };
         let mut x = RigidBodyState::new(
-            r.position_derivatives[0] + rng.vector(2.0),
-            r.position_derivatives[1] + rng.vector(2.0),
-            r.world_from_reference * exp(&(Vector3::x() * tilt)) * rot_z(rng.range(-3.2, 3.2)),
-            rng.vector(3.0),
+            r.position_derivatives[0] + random_vector(&mut rng, 2.0),
+            r.position_derivatives[1] + random_vector(&mut rng, 2.0),
+            r.world_from_reference
+                * exp(&(Vector3::x() * tilt))
+                * rot_z(rng.random_range(-3.2..3.2)),
+            random_vector(&mut rng, 3.0),
         );
         let mut xi = Vector2::new(
-            r.specific_thrust[0] + rng.range(-5.0, 5.0),
-            rng.range(-5.0, 5.0),
+            r.specific_thrust[0] + rng.random_range(-5.0..5.0),
+            rng.random_range(-5.0..5.0),
         );
         let mut s = IntegralState::consistent(&x);
-        s.position_integral = rng.vector(5.0);
-        s.twist_integral = rng.range(-2.0, 2.0);
-        s.thrust_scale = rng.range(0.3, 3.0);
-        s.disturbance_world = rng.vector(8.0);
-        let mut lee_q = rng.vector(5.0);
+        s.position_integral = random_vector(&mut rng, 5.0);
+        s.twist_integral = rng.random_range(-2.0..2.0);
+        s.thrust_scale = rng.random_range(0.3..3.0);
+        s.disturbance_world = random_vector(&mut rng, 8.0);
+        let mut lee_q = random_vector(&mut rng, 5.0);
         let mut non_finite = false;
         match kind {
             2 => {
                 s.position_integral *= 1e300;
-                s.thrust_scale = [0.0, -1.0, 1e-300, 1e300][rng.index(4)];
+                s.thrust_scale = [0.0, -1.0, 1e-300, 1e300][rng.random_range(0..4)];
                 s.disturbance_world *= 1e300;
                 lee_q *= 1e300;
             }
-            3 => xi.x = [0.0, 1e-300, 1e-3][rng.index(3)],
+            3 => xi.x = [0.0, 1e-300, 1e-3][rng.random_range(0..3)],
             4 => {
-                let bad = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][rng.index(3)];
-                match rng.index(6) {
-                    0 => s.position_integral[rng.index(3)] = bad,
+                let bad = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][rng.random_range(0..3)];
+                match rng.random_range(0..6) {
+                    0 => s.position_integral[rng.random_range(0..3)] = bad,
                     1 => s.twist_integral = bad,
                     2 => s.thrust_scale = bad,
-                    3 => s.disturbance_world[rng.index(3)] = bad,
-                    4 => s.velocity_estimate_world[rng.index(3)] = bad,
-                    _ => x.velocity_world[rng.index(3)] = bad,
+                    3 => s.disturbance_world[rng.random_range(0..3)] = bad,
+                    4 => s.velocity_estimate_world[rng.random_range(0..3)] = bad,
+                    _ => x.velocity_world[rng.random_range(0..3)] = bad,
                 }
-                lee_q[rng.index(3)] = bad;
+                lee_q[rng.random_range(0..3)] = bad;
                 non_finite = true;
             }
             5 => {
-                x.position_world += rng.vector(1e6);
-                x.omega_body = rng.vector(1e4);
+                x.position_world += random_vector(&mut rng, 1e6);
+                x.omega_body = random_vector(&mut rng, 1e4);
             }
             _ => {}
         }

@@ -166,9 +166,10 @@ const STEPS: &[Step] = &[
 ];
 
 /// Every workspace member, each after the crates it depends on.
-const DOC_ORDER: [&str; 10] = [
+const DOC_ORDER: [&str; 11] = [
     "aerobat-so3",
     "aerobat-core",
+    "aerobat-testkit",
     "aerobat-flat",
     "aerobat-control",
     "aerobat-plant",

@@ -66,9 +66,9 @@ mod thresholds;
 pub use baselines::{
     BaselineThresholds, BrescianiniController, BrescianiniGains, DEFAULT_ATTITUDE_POLE,
     DEFAULT_GIMBAL_LOCK_THRESHOLD, DEFAULT_HEADING_THRESHOLD, DEFAULT_HORIZONTAL_THRESHOLD,
-    EulerCascade, EulerFeedforward, EulerGains, InertialQuasiStatic, IntegralLee, LeeAttitude,
-    LeeController, LeeDesired, LeeGains, MellingerController, MellingerGains, MellingerIntegral,
-    MellingerState, mellinger_attitude_error, tilt_prioritized_split,
+    EulerCascade, EulerFeedforward, EulerGains, EulerTarget, InertialQuasiStatic, IntegralLee,
+    LeeAttitude, LeeController, LeeDesired, LeeGains, MellingerController, MellingerGains,
+    MellingerIntegral, MellingerState, mellinger_attitude_error, tilt_prioritized_split,
 };
 pub use dynamic::{DynamicFeedback, InitialThrust};
 pub use error::ControlDesignError;

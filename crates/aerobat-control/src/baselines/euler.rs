@@ -96,8 +96,10 @@ pub enum EulerFeedforward {
     Exact,
 }
 
-/// The desired Euler angles of one evaluation with their rates and accelerations.
-pub(super) struct EulerTarget {
+/// The desired Euler angles of one evaluation with their rates and accelerations
+/// ([`EulerCascade::target`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EulerTarget {
     /// (φ_d, θ_d, ψ_d), rad.
     pub angles: Vector3<f64>,
     /// Their rates (0 for [`EulerFeedforward::Zero`]), rad/s.
@@ -259,8 +261,25 @@ impl EulerCascade {
     }
 
     /// The desired ZYX angles (φ_d, θ_d, ψ_d) and, per the feedforward mode, their first two
-    /// derivatives (rad, rad/s, rad/s²).
-    pub(super) fn target(
+    /// derivatives (rad, rad/s, rad/s²), with the desired specific force: what
+    /// [`Controller::evaluate`](aerobat_core::Controller::evaluate) tracks, for tests that
+    /// check the jets against finite differences.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_control::{EulerCascade, EulerFeedforward};
+    /// use aerobat_core::{ReferenceSample, RigidBodyParams, RigidBodyState, standard_gravity};
+    /// use nalgebra::Vector3;
+    /// let law = EulerCascade::with_default_gains(RigidBodyParams::diagonal(0.8, [0.005, 0.005, 0.009])?)
+    ///     .with_feedforward(EulerFeedforward::Exact);
+    /// let r = ReferenceSample::hover(0.0, Vector3::new(0.0, 0.0, 1.0), 0.3, standard_gravity());
+    /// let target = law.target(&RigidBodyState::at_rest(*r.position()), &r)?;
+    /// // On a hover reference: level, at the reference yaw, at rest.
+    /// assert!((target.angles - Vector3::new(0.0, 0.0, 0.3)).norm() < 1e-15);
+    /// assert_eq!(target.rates, Vector3::zeros());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn target(
         &self,
         x: &RigidBodyState,
         r: &ReferenceSample,

@@ -30,7 +30,7 @@ mod lee;
 mod mellinger;
 
 pub use brescianini::{BrescianiniController, BrescianiniGains, tilt_prioritized_split};
-pub use euler::{EulerCascade, EulerFeedforward, EulerGains};
+pub use euler::{EulerCascade, EulerFeedforward, EulerGains, EulerTarget};
 pub use inertial::{DEFAULT_HORIZONTAL_THRESHOLD, InertialQuasiStatic};
 pub use lee::{IntegralLee, LeeAttitude, LeeController, LeeDesired, LeeGains};
 pub use mellinger::{

@@ -10,7 +10,7 @@ use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 use super::{AttitudeError, Transport, invert};
-use crate::tests::support::{
+use aerobat_testkit::{
     SyntheticReference, fd_derivative, random_reference, random_vector, transport_matrices,
 };
 
@@ -133,7 +133,7 @@ fn inversion_recovers_the_true_angular_acceleration_and_thrust_acceleration() {
     let mut worst = (0.0f64, 0.0f64);
     let mut min_margin = 2.0f64;
     for (reference, body, t0) in cases(200, 11) {
-        let r = reference.sample(t0);
+        let r = reference.at(t0);
         let x = body.state(t0);
         let attitude = AttitudeError::new(&x, &r, 1e-9).expect("away from the singular set");
         min_margin = min_margin.min(attitude.tilt_twist().margin());
@@ -166,7 +166,7 @@ fn inversion_recovers_the_true_angular_acceleration_and_thrust_acceleration() {
 #[test]
 fn twist_acceleration_enters_with_unit_coefficient() {
     let (reference, body, t0) = cases(1, 5).pop().expect("one case");
-    let r = reference.sample(t0);
+    let r = reference.at(t0);
     let x = body.state(t0);
     let attitude = AttitudeError::new(&x, &r, 1e-9).expect("regular");
     let xi = Vector2::new(body.xi(t0, 0), body.xi(t0, 1));
@@ -182,7 +182,7 @@ fn twist_acceleration_enters_with_unit_coefficient() {
 #[test]
 fn twist_rate_matches_so3_rates_and_finite_differences() {
     for (reference, body, t0) in cases(100, 23) {
-        let r = reference.sample(t0);
+        let r = reference.at(t0);
         let x = body.state(t0);
         let attitude = AttitudeError::new(&x, &r, 1e-9).expect("regular");
         let via_so3 = attitude
@@ -230,7 +230,7 @@ fn attitude_error_reports_the_antipodal_singularity_with_its_margin() {
     assert!(AttitudeError::new(&x, &r, 1e-6).is_ok());
 }
 
-/// M_k = R_Rᵀ R_R⁽ᵏ⁾ (explicit formulas, test support) against finite differences of R_R(t),
+/// M_k = R_Rᵀ R_R⁽ᵏ⁾ (explicit formulas of aerobat-testkit) against finite differences of R_R(t),
 /// and the crate's jet transport against Σ_k C(n,k) M_k d̄⁽ⁿ⁻ᵏ⁾.
 #[test]
 fn transport_matches_the_explicit_matrices_and_finite_differences() {
@@ -238,7 +238,7 @@ fn transport_matches_the_explicit_matrices_and_finite_differences() {
     for _ in 0..30 {
         let reference = random_reference(&mut rng);
         let t0 = rng.random_range(0.0..2.0);
-        let r = reference.sample(t0);
+        let r = reference.at(t0);
         let m = transport_matrices(&r.omega_derivatives);
         let q = r.world_from_reference.inverse();
         for (k, mk) in m.iter().enumerate().skip(1) {
@@ -277,46 +277,6 @@ fn transport_matches_the_explicit_matrices_and_finite_differences() {
                 expected[n]
             );
         }
-    }
-}
-
-/// The closed-form ω̄_R derivatives of the synthetic reference agree with finite differences
-/// of vee(R_Rᵀ Ṙ_R) (so the reference used by the closed-loop test is itself right).
-#[test]
-fn synthetic_reference_is_self_consistent() {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(4);
-    for _ in 0..20 {
-        let reference = random_reference(&mut rng);
-        let t0 = rng.random_range(0.0..2.0);
-        let r = reference.sample(t0);
-        let rdot = fd_derivative(|t| reference.attitude(t).into_inner(), t0, 1e-2, 1);
-        let omega = aerobat_so3::vee(&(r.world_from_reference.matrix().transpose() * rdot));
-        assert!((omega - r.omega_derivatives[0]).norm() < 1e-9);
-        for k in 1..4 {
-            let fd = fd_derivative(|t| reference.omega(t)[0], t0, 2e-2, k);
-            assert!(
-                (fd - r.omega_derivatives[k]).norm() < 1e-6 * fd.norm().max(1.0),
-                "k = {k}"
-            );
-        }
-        for k in 1usize..7 {
-            // r_R⁽ᵏ⁾ as a finite difference of r_R⁽ᵏ⁻ʲ⁾ with j ≤ 4.
-            let base = k.saturating_sub(4);
-            let fd = fd_derivative(
-                |t| reference.position_derivative(t, base),
-                t0,
-                2e-2,
-                k - base,
-            );
-            let scale = fd.norm().max(1.0);
-            assert!(
-                (fd - r.position_derivatives[k]).norm() < 1e-6 * scale,
-                "k = {k}"
-            );
-        }
-        let s = |t: f64| (reference.position_derivative(t, 2) - reference.gravity).norm();
-        assert!((fd_derivative(s, t0, 1e-2, 1) - r.specific_thrust[1]).abs() < 1e-8);
-        assert!((fd_derivative(s, t0, 1e-2, 2) - r.specific_thrust[2]).abs() < 1e-6);
     }
 }
 

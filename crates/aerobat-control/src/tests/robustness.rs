@@ -1,17 +1,19 @@
 //! Singular sets (test d), the no-NaN sweep (test e), invariance of the quasi-static law under
-//! rotations and translations of the whole problem (test f), diagnostics, and the controller
-//! state plumbing (initial state, exact held update).
+//! rotations and translations of the whole problem (test f), diagnostics, the reference order
+//! each law reads, and the controller state plumbing (initial state, exact held update).
 
 use aerobat_core::{
     ControlError, ControlOutput, Controller, Diagnostics, ReferenceSample, RigidBodyParams,
     RigidBodyState, Singularity, standard_gravity,
 };
 use aerobat_so3::{TiltTwist, exp, rot_z};
+use aerobat_testkit::{
+    Rng, SyntheticReference, decade, horizontal_axis, random_reference, random_sign, random_vector,
+    seeded,
+};
 use nalgebra::{Rotation3, Vector2, Vector3};
-use rand::{RngExt, SeedableRng};
-use rand_xoshiro::Xoshiro256PlusPlus;
+use rand::RngExt;
 
-use super::support::{random_reference, random_vector};
 use crate::{
     DynamicFeedback, DynamicGains, InitialThrust, Pole, QuasiStaticFeedback, QuasiStaticGains,
     Thresholds,
@@ -227,30 +229,13 @@ fn tally<Z: aerobat_core::State>(
 
 /// One random evaluation problem of the sweep, of the given kind.
 fn random_problem(
-    rng: &mut Xoshiro256PlusPlus,
+    rng: &mut Rng,
     kind: usize,
 ) -> (RigidBodyState, Vector2<f64>, ReferenceSample, bool) {
     let reference = random_reference(rng);
-    let mut r = reference.sample(rng.random_range(0.0..3.0));
-    let tilt_axis = Vector3::new(
-        rng.random_range(-1.0..1.0),
-        rng.random_range(-1.0..1.0),
-        0.0,
-    );
-    let tilt_axis = if tilt_axis.norm() > 1e-3 {
-        tilt_axis.normalize()
-    } else {
-        Vector3::x()
-    };
-    let decade =
-        |rng: &mut Xoshiro256PlusPlus, lo: f64, hi: f64| 10f64.powf(rng.random_range(lo..hi));
-    let sign = |rng: &mut Xoshiro256PlusPlus| {
-        if rng.random_range(0.0..1.0) < 0.5 {
-            -1.0
-        } else {
-            1.0
-        }
-    };
+    let mut r = reference.at(rng.random_range(0.0..3.0));
+    let tilt_axis = horizontal_axis(rng);
+    let sign = random_sign;
     let tilt = match kind {
         1 => core::f64::consts::PI - decade(rng, -9.0, 0.0),
         2 => core::f64::consts::FRAC_PI_2 + sign(rng) * decade(rng, -16.0, 0.0),
@@ -319,7 +304,7 @@ fn random_problem(
 fn no_nan_ever_leaves_a_controller() {
     let dynamic = dynamic();
     let quasi_static = quasi_static();
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(2024);
+    let mut rng = seeded(2024);
     let (mut dyn_counts, mut qs_counts) = (Tally::default(), Tally::default());
     let problems = 50_000;
     for i in 0..problems {
@@ -354,7 +339,7 @@ fn no_nan_ever_leaves_a_controller() {
 /// and y poles even a yaw changes its wrench (so the check can fail).
 #[test]
 fn quasi_static_feedback_is_invariant_under_rotations_and_translations() {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(99);
+    let mut rng = seeded(99);
     let qs = QuasiStaticFeedback::new(
         params(),
         QuasiStaticGains::from_axis_poles(
@@ -439,7 +424,7 @@ fn quasi_static_feedback_is_invariant_under_rotations_and_translations() {
 /// The diagnostics of both laws against independent computations.
 #[test]
 fn diagnostics_report_the_documented_quantities() {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
+    let mut rng = seeded(7);
     let (dynamic, quasi_static) = (dynamic(), quasi_static());
     let mut seen = 0;
     for _ in 0..200 {
@@ -522,4 +507,44 @@ fn controllers_use_their_own_model_parameters() {
         .expect("regular");
     assert!((b.wrench.thrust - 2.0 * a.wrench.thrust).abs() < 1e-12);
     assert!((b.wrench.torque_body - a.wrench.torque_body * 2.0).norm() < 1e-12);
+}
+
+/// The orders the laws declare, and the quasi-static law refusing a snap-order sample with a
+/// typed error (it would otherwise read ω̄̈_R = ω̄⃛_R = 0) while the dynamic law, which needs
+/// no more, gives the same command from a snap sample as from the full one.
+#[test]
+fn laws_declare_and_check_their_reference_order() {
+    use aerobat_core::{ReferenceOrder, State};
+    let reference = SyntheticReference::wavy();
+    let full = reference.at(0.7);
+    let mut snap = full;
+    snap.order = ReferenceOrder::Snap;
+    snap.omega_derivatives[2] = Vector3::zeros();
+    snap.omega_derivatives[3] = Vector3::zeros();
+    snap.position_derivatives[5] = Vector3::zeros();
+    snap.position_derivatives[6] = Vector3::zeros();
+    let x = RigidBodyState::new(
+        full.position() + Vector3::new(0.1, -0.2, 0.05),
+        full.velocity() + Vector3::new(0.0, 0.1, 0.0),
+        full.world_from_reference * exp(&Vector3::new(0.1, 0.05, -0.3)),
+        Vector3::new(0.2, 0.1, -0.1),
+    );
+    let quasi_static = QuasiStaticFeedback::new(params(), QuasiStaticGains::default());
+    assert_eq!(quasi_static.reference_order(), ReferenceOrder::Full);
+    assert!(quasi_static.evaluate(0.7, &x, &(), &full).is_ok());
+    assert_eq!(
+        quasi_static.evaluate(0.7, &x, &(), &snap).unwrap_err(),
+        ControlError::ReferenceOrder {
+            needed: ReferenceOrder::Full,
+            provided: ReferenceOrder::Snap,
+        }
+    );
+    let dynamic = DynamicFeedback::new(params(), DynamicGains::default());
+    assert_eq!(dynamic.reference_order(), ReferenceOrder::Snap);
+    let z = dynamic.initial_state(0.7, &x, &full);
+    assert!(z.is_finite());
+    let from_full = dynamic.evaluate(0.7, &x, &z, &full).expect("regular");
+    let from_snap = dynamic.evaluate(0.7, &x, &z, &snap).expect("regular");
+    assert_eq!(from_full.wrench, from_snap.wrench);
+    assert_eq!(from_full.state_derivative, from_snap.state_derivative);
 }

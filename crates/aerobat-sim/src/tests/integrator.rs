@@ -136,3 +136,63 @@ fn a_stage_error_aborts_the_step_and_is_returned() {
     assert_eq!(result, Err(0.05));
     assert_eq!(calls, [0.0, 0.05]);
 }
+
+/// The commutator sign on a rotation with a closed form (moved here from aerobat-control's
+/// former private integrator, whose sign it pinned): Ṙ = R hat ω(t) with
+/// R(t) = exp(t â) exp(t² b̂) exactly, ω = exp(−t² b̂)a + 2tb. Halving h divides the error at
+/// t = 1 by ≈ 16 with the sign the simulator uses, by ≈ 4 with the textbook sign.
+#[test]
+fn commutator_sign_gives_fourth_order_on_a_closed_form_rotation() {
+    use aerobat_core::RigidBodyTangent;
+    use aerobat_so3::exp;
+    let a = Vector3::new(0.7, -0.4, 1.1);
+    let b = Vector3::new(-0.3, 0.8, 0.5);
+    let exact = exp(&a) * exp(&b);
+    let omega = |t: f64| exp(&(b * (t * t))).inverse() * a + b * (2.0 * t);
+    let error = |h: f64, sign: f64| {
+        let f = |t: f64, _x: &RigidBodyState| {
+            Ok::<_, ()>(RigidBodyTangent {
+                velocity_world: Vector3::zeros(),
+                acceleration_world: Vector3::zeros(),
+                omega_body: omega(t),
+                angular_acceleration_body: Vector3::zeros(),
+            })
+        };
+        let mut x = RigidBodyState::at_rest(Vector3::zeros());
+        let steps = (1.0 / h).round() as usize;
+        for n in 0..steps {
+            let t = n as f64 * h;
+            let k1 = f(t, &x).expect("infallible");
+            x = rkmk4_with_first_stage(&x, t, h, k1, &mut Closure(f), sign).expect("infallible");
+        }
+        (x.world_from_body.matrix() - exact.matrix()).norm()
+    };
+    let good = error(0.02, 1.0) / error(0.01, 1.0);
+    let bad = error(0.02, -1.0) / error(0.01, -1.0);
+    println!(
+        "closed-form rotation: error ratio {good:.2} with the sign used, {bad:.2} with the textbook sign"
+    );
+    assert!(
+        (14.0..=18.0).contains(&good),
+        "ratio with the sign used: {good}"
+    );
+    assert!(
+        (3.0..=5.0).contains(&bad),
+        "ratio with the textbook sign: {bad}"
+    );
+    // The public step is the same method.
+    let f = |t: f64, _x: &RigidBodyState| {
+        Ok::<_, ()>(RigidBodyTangent {
+            velocity_world: Vector3::zeros(),
+            acceleration_world: Vector3::zeros(),
+            omega_body: omega(t),
+            angular_acceleration_body: Vector3::zeros(),
+        })
+    };
+    let x0 = RigidBodyState::at_rest(Vector3::zeros());
+    let k1 = f(0.0, &x0).expect("infallible");
+    assert_eq!(
+        rk4_step(&x0, 0.0, 0.02, f).expect("infallible"),
+        rkmk4_with_first_stage(&x0, 0.0, 0.02, k1, &mut Closure(f), 1.0).expect("infallible")
+    );
+}
