@@ -417,6 +417,9 @@ fn baselines() -> Vec<(&'static str, Law)> {
     ]
 }
 
+/// Makes a fresh reference of a run.
+type MakeReference = Box<dyn Fn() -> Box<dyn Reference>>;
+
 /// The figure-eight of aerobat-flat (half-width 2 m, period 8 s) with the heading fixed along
 /// world x.
 fn figure_eight() -> FlatReference<FigureEight> {
@@ -462,7 +465,7 @@ fn baselines_track_hover_circle_figure_eight_and_the_paper_cycloid() {
         0.3,
         standard_gravity(),
     );
-    let scenarios: Vec<(&str, Box<dyn Fn() -> Box<dyn Reference>>, InitialError)> = vec![
+    let scenarios: Vec<(&str, MakeReference, InitialError)> = vec![
         ("hover", Box::new(move || Box::new(hover)), moderate()),
         (
             "circle",
@@ -532,7 +535,7 @@ fn baselines_track_hover_circle_figure_eight_and_the_paper_cycloid() {
 fn lee_full_reference_mode_tracks_attitude_not_lateral_position() {
     let law =
         LeeController::with_default_gains(vehicle()).with_attitude(LeeAttitude::FullReference);
-    let references: Vec<(&str, Box<dyn Fn() -> Box<dyn Reference>>)> = vec![
+    let references: Vec<(&str, MakeReference)> = vec![
         (
             "circle",
             Box::new(|| Box::new(SyntheticReference::consistent_circle(1.5, 0.5))),
