@@ -137,8 +137,7 @@ fn a_stage_error_aborts_the_step_and_is_returned() {
     assert_eq!(calls, [0.0, 0.05]);
 }
 
-/// The commutator sign on a rotation with a closed form (moved here from aerobat-control's
-/// former private integrator, whose sign it pinned): Ṙ = R hat ω(t) with
+/// The commutator sign on a rotation with a closed form: Ṙ = R hat ω(t) with
 /// R(t) = exp(t â) exp(t² b̂) exactly, ω = exp(−t² b̂)a + 2tb. Halving h divides the error at
 /// t = 1 by ≈ 16 with the sign the simulator uses, by ≈ 4 with the textbook sign.
 #[test]
