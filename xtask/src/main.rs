@@ -169,6 +169,7 @@ const STEPS: &[Step] = &[
 const DOC_ORDER: [&str; 11] = [
     "aerobat-so3",
     "aerobat-core",
+    "aerobat-testkit",
     "aerobat-flat",
     "aerobat-control",
     "aerobat-plant",
