@@ -341,3 +341,44 @@ fn main() -> ExitCode {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The package names of the root manifest's `members`, read line by line (xtask has no
+    /// TOML parser): each member path's own `Cargo.toml` gives its `name = "…"`.
+    fn member_packages(root: &Path) -> Vec<String> {
+        let manifest = std::fs::read_to_string(root.join("Cargo.toml")).unwrap();
+        let members = manifest
+            .split("members = [")
+            .nth(1)
+            .and_then(|rest| rest.split(']').next())
+            .expect("the root manifest lists its members");
+        members
+            .split(',')
+            .map(|m| m.trim().trim_matches('"'))
+            .filter(|m| !m.is_empty())
+            .map(|member| {
+                let own = std::fs::read_to_string(root.join(member).join("Cargo.toml")).unwrap();
+                own.lines()
+                    .find_map(|l| l.strip_prefix("name = \""))
+                    .and_then(|l| l.strip_suffix('"'))
+                    .unwrap_or_else(|| panic!("{member}/Cargo.toml names its package"))
+                    .to_string()
+            })
+            .collect()
+    }
+
+    /// `verify`'s doc step documents exactly the workspace's members, each once: a member left
+    /// out would go undocumented (its broken links unseen), and a merge that adds a member must
+    /// add it here too.
+    #[test]
+    fn doc_order_lists_every_member_once() {
+        let mut members = member_packages(&workspace_root());
+        let mut listed: Vec<String> = DOC_ORDER.iter().map(|s| s.to_string()).collect();
+        members.sort();
+        listed.sort();
+        assert_eq!(listed, members);
+    }
+}
