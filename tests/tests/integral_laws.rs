@@ -15,7 +15,7 @@ use aerobat_core::{
 };
 use aerobat_flat::{Circle, FlatReference, Heading};
 use aerobat_so3::{exp, rot_z};
-use aerobat_testkit::{random_vector, seeded};
+use aerobat_testkit::{decade, random_vector, seeded};
 use aerobat_tests::linear_ode_solution;
 use nalgebra::{Vector2, Vector3};
 use rand::RngExt;
@@ -204,7 +204,7 @@ fn no_nan_ever_leaves_an_integral_law() {
             .sample(rng.random_range(0.0..4.0))
             .expect("sample");
         let tilt = if kind == 1 {
-            core::f64::consts::PI - 10f64.powf(rng.random_range(-9.0..0.0))
+            core::f64::consts::PI - decade(&mut rng, -9.0, 0.0)
         } else {
             rng.random_range(0.0..core::f64::consts::PI)
         };

@@ -18,7 +18,7 @@ mod tests;
 
 pub use finite_difference::{fd_derivative, fd_weights, stencil};
 pub use random::{
-    Rng, decade, horizontal_axis, random_reference, random_sign, random_vector, seeded,
+    TestRng, decade, horizontal_axis, random_reference, random_sign, random_vector, seeded,
 };
 pub use synthetic::SyntheticReference;
 pub use transport::transport_matrices;

@@ -10,7 +10,7 @@ use rand::{RngExt, SeedableRng};
 use crate::SyntheticReference;
 
 /// The generator of every seeded sweep (xoshiro256++).
-pub type Rng = rand_xoshiro::Xoshiro256PlusPlus;
+pub type TestRng = rand_xoshiro::Xoshiro256PlusPlus;
 
 /// The generator for `seed`.
 ///
@@ -20,8 +20,8 @@ pub type Rng = rand_xoshiro::Xoshiro256PlusPlus;
 /// assert_eq!(random_vector(&mut seeded(7), 1.0), random_vector(&mut seeded(7), 1.0));
 /// ```
 #[must_use]
-pub fn seeded(seed: u64) -> Rng {
-    Rng::seed_from_u64(seed)
+pub fn seeded(seed: u64) -> TestRng {
+    TestRng::seed_from_u64(seed)
 }
 
 /// A uniformly random vector in [−scale, scale)³.
@@ -32,7 +32,7 @@ pub fn seeded(seed: u64) -> Rng {
 /// let v = random_vector(&mut seeded(1), 2.0);
 /// assert!(v.amax() < 2.0);
 /// ```
-pub fn random_vector(rng: &mut Rng, scale: f64) -> Vector3<f64> {
+pub fn random_vector(rng: &mut TestRng, scale: f64) -> Vector3<f64> {
     Vector3::new(
         rng.random_range(-scale..scale),
         rng.random_range(-scale..scale),
@@ -48,7 +48,7 @@ pub fn random_vector(rng: &mut Rng, scale: f64) -> Vector3<f64> {
 /// let x = decade(&mut seeded(3), -9.0, -3.0);
 /// assert!((1e-9..1e-3).contains(&x));
 /// ```
-pub fn decade(rng: &mut Rng, lo: f64, hi: f64) -> f64 {
+pub fn decade(rng: &mut TestRng, lo: f64, hi: f64) -> f64 {
     10f64.powf(rng.random_range(lo..hi))
 }
 
@@ -59,7 +59,7 @@ pub fn decade(rng: &mut Rng, lo: f64, hi: f64) -> f64 {
 /// use aerobat_testkit::{random_sign, seeded};
 /// assert_eq!(random_sign(&mut seeded(5)).abs(), 1.0);
 /// ```
-pub fn random_sign(rng: &mut Rng) -> f64 {
+pub fn random_sign(rng: &mut TestRng) -> f64 {
     if rng.random_range(0.0..1.0) < 0.5 {
         -1.0
     } else {
@@ -76,7 +76,7 @@ pub fn random_sign(rng: &mut Rng) -> f64 {
 /// let a = horizontal_axis(&mut seeded(9));
 /// assert!(a.z == 0.0 && (a.norm() - 1.0).abs() < 1e-15);
 /// ```
-pub fn horizontal_axis(rng: &mut Rng) -> Vector3<f64> {
+pub fn horizontal_axis(rng: &mut TestRng) -> Vector3<f64> {
     let axis = Vector3::new(
         rng.random_range(-1.0..1.0),
         rng.random_range(-1.0..1.0),
@@ -97,7 +97,7 @@ pub fn horizontal_axis(rng: &mut Rng) -> Vector3<f64> {
 /// use aerobat_testkit::{random_reference, seeded};
 /// assert!(random_reference(&mut seeded(2024)).at(1.0).is_finite());
 /// ```
-pub fn random_reference(rng: &mut Rng) -> SyntheticReference {
+pub fn random_reference(rng: &mut TestRng) -> SyntheticReference {
     SyntheticReference {
         offset: random_vector(rng, 3.0),
         amplitude: random_vector(rng, 2.0),

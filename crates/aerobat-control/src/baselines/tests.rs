@@ -14,7 +14,7 @@ use aerobat_core::{
 };
 use aerobat_so3::{TiltTwist, exp, rot_z};
 use aerobat_testkit::{
-    Rng, decade, horizontal_axis, random_reference, random_sign, random_vector, seeded,
+    TestRng, decade, horizontal_axis, random_reference, random_sign, random_vector, seeded,
 };
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use rand::RngExt;
@@ -356,11 +356,11 @@ fn singularity_index(s: Singularity) -> usize {
 /// One random problem of the sweep, of the given kind: generic (0), near-antipodal D (1), body
 /// thrust axis near horizontal (2), near gimbal lock (3), free fall (4), desired force near the
 /// reference heading (5), reference near pitch 90° (6), NaN/∞ input (7), overflowing values (8).
-fn random_problem(rng: &mut Rng, kind: usize) -> (RigidBodyState, ReferenceSample, bool) {
+fn random_problem(rng: &mut TestRng, kind: usize) -> (RigidBodyState, ReferenceSample, bool) {
     let reference = random_reference(rng);
     let mut r = reference.at(rng.random_range(0.0..3.0));
     let sign = random_sign;
-    let yaw = |rng: &mut Rng| rot_z(rng.random_range(-3.2..3.2));
+    let yaw = |rng: &mut TestRng| rot_z(rng.random_range(-3.2..3.2));
     let tilt_axis = horizontal_axis(rng);
     let tilt = if kind == 1 {
         PI - decade(rng, -9.0, 0.0)
@@ -368,7 +368,7 @@ fn random_problem(rng: &mut Rng, kind: usize) -> (RigidBodyState, ReferenceSampl
         rng.random_range(0.0..PI)
     };
     let mut world_from_body = r.world_from_reference * exp(&(tilt_axis * tilt)) * yaw(rng);
-    let near = |rng: &mut Rng| FRAC_PI_2 + sign(rng) * decade(rng, -16.0, 0.0);
+    let near = |rng: &mut TestRng| FRAC_PI_2 + sign(rng) * decade(rng, -16.0, 0.0);
     match kind {
         2 => world_from_body = yaw(rng) * exp(&Vector3::new(near(rng), 0.0, 0.0)) * yaw(rng),
         3 => {

@@ -8,8 +8,8 @@ use aerobat_core::{
 };
 use aerobat_so3::{TiltTwist, exp, rot_z};
 use aerobat_testkit::{
-    Rng, SyntheticReference, decade, horizontal_axis, random_reference, random_sign, random_vector,
-    seeded,
+    SyntheticReference, TestRng, decade, horizontal_axis, random_reference, random_sign,
+    random_vector, seeded,
 };
 use nalgebra::{Rotation3, Vector2, Vector3};
 use rand::RngExt;
@@ -229,7 +229,7 @@ fn tally<Z: aerobat_core::State>(
 
 /// One random evaluation problem of the sweep, of the given kind.
 fn random_problem(
-    rng: &mut Rng,
+    rng: &mut TestRng,
     kind: usize,
 ) -> (RigidBodyState, Vector2<f64>, ReferenceSample, bool) {
     let reference = random_reference(rng);
