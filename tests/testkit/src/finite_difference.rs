@@ -62,7 +62,7 @@ where
     acc.expect("the stencil has nine points")
 }
 
-/// Σ wₖ·values[k]·scale for the 9-point stencil `weights` (scale = 1/hⁿ for the n-th
+/// Σ wₖ·`values[k]`·scale for the 9-point stencil `weights` (scale = 1/hⁿ for the n-th
 /// derivative): the derivative at the centre of values sampled at t + (k − 4)h.
 ///
 /// # Example
