@@ -400,6 +400,79 @@ fn campaign_is_reproducible_and_thread_count_independent() {
     assert!(s1["max_position_error"]["p50"].is_number(), "{s1}");
 }
 
+/// The library flies any run of a campaign alone and merges shards into the CLI's numbers: the
+/// runs of two shards (even and odd indices) are `runs.csv` line for line, and their merged
+/// statistics are `campaign.json` but for the wall time.
+#[test]
+fn campaign_runs_fly_alone_and_shards_merge_to_the_cli_summary() {
+    use aerobat::scenario::campaign::{self, CampaignStats, RUNS_COLUMNS};
+    use aerobat::scenario::{Overrides, Prepared, Scenario};
+    let dir = tmp_dir("campaign-shards");
+    let out = aerobat(&[
+        "campaign",
+        "hover",
+        "--runs",
+        "5",
+        "--seed",
+        "11",
+        "--duration",
+        "2",
+        "--dt",
+        "0.004",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", out.stderr);
+    let runs_csv = std::fs::read_to_string(dir.join("runs.csv")).expect("runs.csv");
+    let mut cli: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("campaign.json")).expect("campaign.json"),
+    )
+    .expect("JSON");
+    std::fs::remove_dir_all(&dir).ok();
+
+    let overrides = Overrides {
+        duration: Some(2.0),
+        dt: Some(0.004),
+        ..Overrides::default()
+    };
+    let prepared =
+        Prepared::new(Scenario::resolve("hover").expect("built-in"), overrides).expect("plans");
+    let shards: Vec<Vec<campaign::CampaignRun>> = (0..2)
+        .map(|shard| {
+            (0..5)
+                .filter(|k| k % 2 == shard)
+                .map(|k| campaign::run(&prepared, 11, k))
+                .collect()
+        })
+        .collect();
+    let mut in_order: Vec<&campaign::CampaignRun> = shards.iter().flatten().collect();
+    in_order.sort_by_key(|r| r.index);
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(RUNS_COLUMNS).expect("header");
+    for run in &in_order {
+        w.write_record(run.record()).expect("row");
+    }
+    let library_csv = String::from_utf8(w.into_inner().expect("flushed")).expect("UTF-8");
+    assert_eq!(library_csv, runs_csv);
+
+    let stats: Vec<CampaignStats> = shards
+        .iter()
+        .map(|runs| {
+            let mut s = CampaignStats::default();
+            runs.iter().for_each(|r| s.add(r));
+            s
+        })
+        .collect();
+    let mut merged = stats[1].clone();
+    merged.merge(&stats[0]);
+    let mut library = serde_json::to_value(merged.summary(&prepared, 11, 5, 0.0)).expect("JSON");
+    for v in [&mut cli, &mut library] {
+        v.as_object_mut().expect("an object").remove("wall_time_s");
+    }
+    assert_eq!(library, cli);
+    assert!(cli["max_position_error"]["p50"].is_number(), "{cli}");
+}
+
 #[test]
 fn vectors_longer_than_three_are_refused_with_their_length() {
     for (name, extra, field) in [
