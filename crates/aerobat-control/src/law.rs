@@ -264,7 +264,8 @@ pub struct ControllerConfig {
 }
 
 /// The `[controller.estimator]` table: what to estimate and the two poles of the estimator's
-/// error dynamics (default a double pole at [`DEFAULT_ESTIMATOR_POLE`]).
+/// error dynamics (default a double pole at
+/// [`DEFAULT_ESTIMATOR_POLE`](crate::DEFAULT_ESTIMATOR_POLE)).
 ///
 /// # Example
 /// ```
