@@ -3,6 +3,9 @@
 
 use nalgebra::{SMatrix, SVector};
 
+pub mod rate_loop;
+pub mod single;
+
 /// The solution x(t) of the monic linear ODE x⁽ⁿ⁾ + cₙ₋₁ x⁽ⁿ⁻¹⁾ + … + c₀ x = 0 (`coefficients` = c₀ … cₙ₋₁) with initial
 /// derivatives `initial` = (x, ẋ, …, x⁽ⁿ⁻¹⁾)(0), evaluated at `t` through the exponential of
 /// the companion matrix (scaling and squaring of a degree-20 Taylor series, ≈ 1e-14 relative).

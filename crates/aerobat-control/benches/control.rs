@@ -6,16 +6,22 @@
 //! no input is constant-folded. The reference is sampled outside the timed loop (sampling has its
 //! own benchmark in aerobat-flat). Rows: the moving-frame laws (`dynamic`, `quasi_static`) and
 //! the baselines (`lee`: Lee et al. SE(3) with exact ω_d, ω̇_d; `inertial`: inertial-frame
-//! quasi-static feedback linearization; `euler`: ZYX Euler-angle cascade), default gains.
+//! quasi-static feedback linearization; `euler`: ZYX Euler-angle cascade), default gains; and
+//! the moving-frame laws in single precision (`dynamic_f32`, `quasi_static_f32`: the same laws
+//! as `DynamicFeedbackOf<f32>`, `QuasiStaticFeedbackOf<f32>` on the pool rounded to `f32`).
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use aerobat_control::{
-    DynamicFeedback, DynamicGains, EulerCascade, EulerGains, InertialQuasiStatic, LeeController,
-    LeeGains, QuasiStaticFeedback, QuasiStaticGains,
+    DynamicFeedback, DynamicFeedbackOf, DynamicGains, EulerCascade, EulerGains,
+    InertialQuasiStatic, LeeController, LeeGains, QuasiStaticFeedback, QuasiStaticFeedbackOf,
+    QuasiStaticGains,
 };
-use aerobat_core::{Controller, Reference, ReferenceSample, RigidBodyParams, RigidBodyState};
+use aerobat_core::{
+    Controller, Reference, ReferenceSample, ReferenceSampleOf, RigidBodyParams, RigidBodyState,
+    RigidBodyStateOf,
+};
 use aerobat_flat::{FlatReference, Heading, PaperCycloid};
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{Vector2, Vector3};
@@ -98,6 +104,7 @@ fn bench_evaluate(c: &mut Criterion) {
         });
     });
     group.finish();
+    bench_single(c, params, &pool, &xi);
     bench_static(
         c,
         "quasi_static",
@@ -142,6 +149,48 @@ fn bench_static<C: Controller<State = ()>>(
             i = (i + 1) & (POOL - 1);
             let (r, x, _) = &pool[i];
             law.evaluate(r.t, black_box(x), &(), black_box(r))
+        });
+    });
+    group.finish();
+}
+
+/// `control/evaluate/dynamic_f32` and `quasi_static_f32`: the same laws in `f32` on the pool
+/// rounded to `f32` (as a flight controller's state estimate and trajectory are).
+fn bench_single(
+    c: &mut Criterion,
+    params: RigidBodyParams,
+    pool: &[(ReferenceSample, RigidBodyState, Vector2<f64>)],
+    xi: &[Vector2<f64>],
+) {
+    let dynamic = DynamicFeedbackOf::<f32>::new(params, DynamicGains::default());
+    let quasi_static = QuasiStaticFeedbackOf::<f32>::new(params, QuasiStaticGains::default());
+    let single: Vec<(ReferenceSampleOf<f32>, RigidBodyStateOf<f32>, Vector2<f32>)> = pool
+        .iter()
+        .zip(xi)
+        .map(|((r, x, _), xi)| (r.cast(), x.cast(), xi.map(|v| v as f32)))
+        .collect();
+    for (r, x, xi) in &single {
+        dynamic
+            .evaluate(r.t, x, xi, r)
+            .expect("the f32 dynamic feedback is regular on the pool");
+        quasi_static
+            .evaluate(r.t, x, &(), r)
+            .expect("the f32 quasi-static feedback is regular on the pool");
+    }
+    let mut group = c.benchmark_group("control/evaluate");
+    let mut i = 0usize;
+    group.bench_function("dynamic_f32", |b| {
+        b.iter(|| {
+            i = (i + 1) & (POOL - 1);
+            let (r, x, xi) = &single[i];
+            dynamic.evaluate(r.t, black_box(x), black_box(xi), black_box(r))
+        });
+    });
+    group.bench_function("quasi_static_f32", |b| {
+        b.iter(|| {
+            i = (i + 1) & (POOL - 1);
+            let (r, x, _) = &single[i];
+            quasi_static.evaluate(r.t, black_box(x), &(), black_box(r))
         });
     });
     group.finish();

@@ -4,14 +4,14 @@
 //! the 2nd-order dynamics (17).
 
 use aerobat_core::{
-    ControlError, ControlOutput, Controller, Diagnostics, ReferenceOrder, ReferenceSample,
-    RigidBodyParams, RigidBodyState, Singularity, Wrench,
+    ControlError, ControlOutput, Controller, DiagnosticsOf, Real, ReferenceOrder,
+    ReferenceSampleOf, RigidBodyParams, RigidBodyParamsOf, RigidBodyStateOf, Singularity, WrenchOf,
 };
 use nalgebra::{Vector2, Vector3};
 
 use crate::gains::DynamicGains;
-use crate::inversion::{AttitudeError, check_finite, invert, torque_for};
-use crate::thresholds::Thresholds;
+use crate::inversion::{AttitudeErrorOf, check_finite, invert, torque_for};
+use crate::thresholds::{Limits, Thresholds};
 
 /// How [`DynamicFeedback`] chooses its initial state ξ(0).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -59,16 +59,23 @@ pub enum InitialThrust {
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DynamicFeedback {
-    params: RigidBodyParams,
+pub struct DynamicFeedbackOf<T: Real> {
+    params: RigidBodyParamsOf<T>,
     gains: DynamicGains,
     thresholds: Thresholds,
+    /// `thresholds` in `T`.
+    limits: Limits<T>,
     initial_thrust: InitialThrust,
     /// Λᵢ's diagonals (x, y, z) for i = 0…3, cached from `gains`.
-    lambda: [Vector3<f64>; 4],
+    lambda: [Vector3<T>; 4],
+    /// λ_{δ,0}, λ_{δ,1}, cached from `gains`.
+    twist: [T; 2],
 }
 
-impl DynamicFeedback {
+/// The dynamic feedback in `f64`.
+pub type DynamicFeedback = DynamicFeedbackOf<f64>;
+
+impl<T: Real> DynamicFeedbackOf<T> {
     /// The dynamic feedback for the model `params` (the controller's own (m, Θ), which may
     /// differ from the plant's) with `gains`, default [`Thresholds`] and
     /// [`InitialThrust::Nominal`].
@@ -77,17 +84,21 @@ impl DynamicFeedback {
         let p = gains.position();
         let lambda = core::array::from_fn(|i| {
             Vector3::new(
-                p[0].coefficients()[i],
-                p[1].coefficients()[i],
-                p[2].coefficients()[i],
+                T::from_f64(p[0].coefficients()[i]),
+                T::from_f64(p[1].coefficients()[i]),
+                T::from_f64(p[2].coefficients()[i]),
             )
         });
+        let twist = gains.twist().coefficients().map(T::from_f64);
+        let thresholds = Thresholds::default();
         Self {
-            params,
+            params: params.cast(),
             gains,
-            thresholds: Thresholds::default(),
+            thresholds,
+            limits: thresholds.limits(),
             initial_thrust: InitialThrust::Nominal,
             lambda,
+            twist,
         }
     }
 
@@ -106,6 +117,7 @@ impl DynamicFeedback {
     #[must_use]
     pub fn with_thresholds(mut self, thresholds: Thresholds) -> Self {
         self.thresholds = thresholds;
+        self.limits = thresholds.limits();
         self
     }
 
@@ -130,9 +142,9 @@ impl DynamicFeedback {
         self
     }
 
-    /// The controller's model of the vehicle.
+    /// The controller's model of the vehicle (in its scalar).
     #[must_use]
-    pub fn params(&self) -> &RigidBodyParams {
+    pub fn params(&self) -> &RigidBodyParamsOf<T> {
         &self.params
     }
 
@@ -160,90 +172,92 @@ impl DynamicFeedback {
 /// model r̈ = g + â + k̂ R e₃ ξ₁, the gains on (d, ḋ, d̈, d⁽³⁾) and the integral terms of the
 /// commanded d⁽⁴⁾ and δ̈. The plain law's [`Nominal`] has `AUGMENTED = false`, and then
 /// [`DynamicFeedback::solve`] is the plain law, operation for operation.
-pub(crate) trait DynamicTerms {
+pub(crate) trait DynamicTerms<T: Real> {
     /// `false` only for the plain law: k̂ = 1, â = 0 and no integral are not even computed.
     const AUGMENTED: bool;
     /// k̂ (1 for the plain law).
-    fn thrust_scale(&self) -> f64;
+    fn thrust_scale(&self) -> T;
     /// g + â, world coordinates, m/s².
-    fn gravity_world(&self, r: &ReferenceSample) -> Vector3<f64>;
+    fn gravity_world(&self, r: &ReferenceSampleOf<T>) -> Vector3<T>;
     /// Λ₀…Λ₃'s diagonals.
-    fn lambda(&self) -> &[Vector3<f64>; 4];
+    fn lambda(&self) -> &[Vector3<T>; 4];
     /// The integral term −Λ₋₁q of the commanded d⁽⁴⁾ (zero for the plain law).
-    fn position_integral_term(&self) -> Vector3<f64>;
+    fn position_integral_term(&self) -> Vector3<T>;
     /// The commanded δ̈ from δ and δ̇ (with its integral term).
-    fn twist_command(&self, delta: f64, rate: f64) -> f64;
+    fn twist_command(&self, delta: T, rate: T) -> T;
 }
 
 /// The plain law's terms.
-pub(crate) struct Nominal<'a>(pub &'a DynamicFeedback);
+pub(crate) struct Nominal<'a, T: Real>(pub &'a DynamicFeedbackOf<T>);
 
-impl DynamicTerms for Nominal<'_> {
+impl<T: Real> DynamicTerms<T> for Nominal<'_, T> {
     const AUGMENTED: bool = false;
     #[inline(always)]
-    fn thrust_scale(&self) -> f64 {
-        1.0
+    fn thrust_scale(&self) -> T {
+        T::one()
     }
     #[inline(always)]
-    fn gravity_world(&self, r: &ReferenceSample) -> Vector3<f64> {
+    fn gravity_world(&self, r: &ReferenceSampleOf<T>) -> Vector3<T> {
         r.gravity_world
     }
     #[inline(always)]
-    fn lambda(&self) -> &[Vector3<f64>; 4] {
+    fn lambda(&self) -> &[Vector3<T>; 4] {
         &self.0.lambda
     }
     #[inline(always)]
-    fn position_integral_term(&self) -> Vector3<f64> {
+    fn position_integral_term(&self) -> Vector3<T> {
         Vector3::zeros()
     }
+    /// −(λ_{δ,0}δ + λ_{δ,1}δ̇), bit for bit [`crate::ScalarGains::command`].
     #[inline(always)]
-    fn twist_command(&self, delta: f64, rate: f64) -> f64 {
-        self.0.gains.twist().command(&[delta, rate])
+    fn twist_command(&self, delta: T, rate: T) -> T {
+        let [l0, l1] = self.0.twist;
+        -(l0 * delta + l1 * rate)
     }
 }
 
 /// One solve of the dynamic feedback: the wrench, ξ̇₂, and what the integral variant integrates.
-pub(crate) struct DynamicSolution {
-    pub wrench: Wrench,
+pub(crate) struct DynamicSolution<T: Real> {
+    pub wrench: WrenchOf<T>,
     /// ξ̇₂ = u, m/s⁴.
-    pub xi2_dot: f64,
-    pub diagnostics: Diagnostics,
+    pub xi2_dot: T,
+    pub diagnostics: DiagnosticsOf<T>,
     /// d = r − r_R, world, m.
-    pub position_error_world: Vector3<f64>,
+    pub position_error_world: Vector3<T>,
     /// The body thrust axis R e₃ in world coordinates.
-    pub thrust_axis_world: Vector3<f64>,
+    pub thrust_axis_world: Vector3<T>,
 }
 
-impl DynamicFeedback {
+impl<T: Real> DynamicFeedbackOf<T> {
     /// Steps 1–4 of the law with the model and gains of `terms` (input already checked finite).
     /// With k̂ ≠ 1 the law works with the estimated specific thrust σ = k̂ξ: d̈ = g + â + R e₃σ₁ −
     /// r̈_R, d⁽³⁾ = R(ω × e₃)σ₁ + R e₃σ₂ − r_R⁽³⁾, the inversion of r⁽⁴⁾ in σ, and ξ̇₂ = σ̇₂/k̂
     /// (equivalently: the law's model mass is m/k̂).
     #[inline(always)]
-    pub(crate) fn solve<T: DynamicTerms>(
+    pub(crate) fn solve<D: DynamicTerms<T>>(
         &self,
-        x: &RigidBodyState,
-        z: &Vector2<f64>,
-        r: &ReferenceSample,
-        terms: &T,
-    ) -> Result<DynamicSolution, ControlError> {
-        let attitude = AttitudeError::new(x, r, self.thresholds.antipodal())?;
+        x: &RigidBodyStateOf<T>,
+        z: &Vector2<T>,
+        r: &ReferenceSampleOf<T>,
+        terms: &D,
+    ) -> Result<DynamicSolution<T>, ControlError> {
+        let attitude = AttitudeErrorOf::new(x, r, self.limits.antipodal)?;
         let xi1 = z.x;
-        if !(xi1.abs() > self.thresholds.free_fall()) {
+        if !(xi1.abs() > self.limits.free_fall) {
             return Err(ControlError::Singular {
                 singularity: Singularity::FreeFall,
-                margin: xi1,
+                margin: xi1.to_f64(),
             });
         }
         let k = terms.thrust_scale();
-        let sigma = if T::AUGMENTED { *z * k } else { *z };
+        let sigma = if D::AUGMENTED { *z * k } else { *z };
         let (s1, s2) = (sigma.x, sigma.y);
         let rd = &r.position_derivatives;
         let rot = x.world_from_body.matrix();
         let w = &x.omega_body;
         let thrust_axis = rot.column(2).into_owned();
         // ω × e₃ = (ωʸ, −ωˣ, 0)
-        let w_e3 = Vector3::new(w.y, -w.x, 0.0);
+        let w_e3 = Vector3::new(w.y, -w.x, T::zero());
         let d0 = x.position_world - rd[0];
         let d1 = x.velocity_world - rd[1];
         // (20a), (20b)
@@ -255,7 +269,7 @@ impl DynamicFeedback {
             + lambda[2].component_mul(&d2)
             + lambda[1].component_mul(&d1)
             + lambda[0].component_mul(&d0));
-        if T::AUGMENTED {
+        if D::AUGMENTED {
             d4 += terms.position_integral_term();
         }
         let snap = rd[4] + d4;
@@ -264,14 +278,14 @@ impl DynamicFeedback {
         let delta = tt.twist();
         let delta_ddot = terms.twist_command(delta, attitude.twist_rate());
         let inv = invert(x, &attitude, &sigma, &snap, delta_ddot);
-        let wrench = Wrench::new(
+        let wrench = WrenchOf::new(
             self.params.mass() * xi1,
             torque_for(&self.params, w, &inv.angular_acceleration_body),
         );
         if !wrench.is_finite() {
             return Err(ControlError::NonFinite { what: "wrench" });
         }
-        let xi2_dot = if T::AUGMENTED {
+        let xi2_dot = if D::AUGMENTED {
             inv.xi2_dot / k
         } else {
             inv.xi2_dot
@@ -281,7 +295,7 @@ impl DynamicFeedback {
                 what: "controller state derivative",
             });
         }
-        let diagnostics = Diagnostics {
+        let diagnostics = DiagnosticsOf {
             tilt_angle: attitude.tilt_angle(),
             twist_angle: delta,
             thrust_axis_alignment: attitude.thrust_axis_alignment(),
@@ -299,8 +313,8 @@ impl DynamicFeedback {
     }
 }
 
-impl Controller for DynamicFeedback {
-    type State = Vector2<f64>;
+impl<T: Real> Controller<T> for DynamicFeedbackOf<T> {
+    type State = Vector2<T>;
 
     fn singularity_margin_meaning(&self) -> &'static str {
         "1 + D_zz (0 = body thrust axis antipodal to the reference)"
@@ -312,20 +326,25 @@ impl Controller for DynamicFeedback {
     }
 
     /// ξ(0) per [`InitialThrust`] (default: the reference's nominal f_R/m and ḟ_R/m at t₀).
-    fn initial_state(&self, _t: f64, _x: &RigidBodyState, r: &ReferenceSample) -> Vector2<f64> {
+    fn initial_state(
+        &self,
+        _t: T,
+        _x: &RigidBodyStateOf<T>,
+        r: &ReferenceSampleOf<T>,
+    ) -> Vector2<T> {
         match self.initial_thrust {
             InitialThrust::Nominal => Vector2::new(r.specific_thrust[0], r.specific_thrust[1]),
-            InitialThrust::Explicit(xi) => xi,
+            InitialThrust::Explicit(xi) => xi.map(T::from_f64),
         }
     }
 
     fn evaluate(
         &self,
-        _t: f64,
-        x: &RigidBodyState,
-        z: &Vector2<f64>,
-        r: &ReferenceSample,
-    ) -> Result<ControlOutput<Vector2<f64>>, ControlError> {
+        _t: T,
+        x: &RigidBodyStateOf<T>,
+        z: &Vector2<T>,
+        r: &ReferenceSampleOf<T>,
+    ) -> Result<ControlOutput<Vector2<T>, T>, ControlError> {
         check_finite(x, z.as_slice(), r)?;
         let s = self.solve(x, z, r, &Nominal(self))?;
         Ok(ControlOutput {
@@ -339,11 +358,11 @@ impl Controller for DynamicFeedback {
     /// ξ₁ ← ξ₁ + hξ₂ + h²u/2, ξ₂ ← ξ₂ + hu.
     fn advance_held(
         &self,
-        z: &Vector2<f64>,
-        output: &ControlOutput<Vector2<f64>>,
-        h: f64,
-    ) -> Vector2<f64> {
+        z: &Vector2<T>,
+        output: &ControlOutput<Vector2<T>, T>,
+        h: T,
+    ) -> Vector2<T> {
         let u = output.state_derivative.y;
-        Vector2::new(z.x + h * z.y + 0.5 * h * h * u, z.y + h * u)
+        Vector2::new(z.x + h * z.y + T::from_f64(0.5) * h * h * u, z.y + h * u)
     }
 }

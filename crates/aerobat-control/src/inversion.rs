@@ -6,16 +6,14 @@
 //! (R_Rᵀ d⁽ⁿ⁾ = Σ C(n,k) M_k d̄⁽ⁿ⁻ᵏ⁾, `Transport`).
 
 use aerobat_core::{
-    ControlError, FiniteCheck, ReferenceSample, RigidBodyParams, RigidBodyState, Singularity,
+    ControlError, FiniteCheck, ReferenceSampleOf, RigidBodyParamsOf, RigidBodyStateOf, Singularity,
 };
-use aerobat_so3::{So3Error, TiltTwist};
-#[cfg(not(feature = "std"))]
-use nalgebra::ComplexField as _;
+use aerobat_so3::{Real, So3Error, TiltTwistOf};
 use nalgebra::{Rotation3, Vector2, Vector3};
 
 /// The attitude error D = R_Rᵀ R of a state against a reference sample, its tilt–twist
 /// decomposition D = P·Δ, and the angular velocities the inversion needs, all in body
-/// coordinates.
+/// coordinates, in the scalar `T` ([`AttitudeError`] is the `f64` one).
 ///
 /// # Example
 /// ```
@@ -34,29 +32,32 @@ use nalgebra::{Rotation3, Vector2, Vector3};
 /// # Ok::<(), aerobat_core::ControlError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AttitudeError {
-    reference_from_body: Rotation3<f64>,
-    tilt_twist: TiltTwist,
-    omega_reference_body: Vector3<f64>,
-    omega_reference_dot_body: Vector3<f64>,
-    omega_error_body: Vector3<f64>,
-    twist_rate: f64,
+pub struct AttitudeErrorOf<T: Real> {
+    reference_from_body: Rotation3<T>,
+    tilt_twist: TiltTwistOf<T>,
+    omega_reference_body: Vector3<T>,
+    omega_reference_dot_body: Vector3<T>,
+    omega_error_body: Vector3<T>,
+    twist_rate: T,
 }
 
-impl AttitudeError {
+/// The attitude error in `f64`.
+pub type AttitudeError = AttitudeErrorOf<f64>;
+
+impl<T: Real> AttitudeErrorOf<T> {
     /// Computes D = R_Rᵀ R, its decomposition, ω_D = ω − Dᵀω̄_R (14) and δ̇.
     ///
     /// Fails with `ControlError::Singular { singularity: AntipodalThrust, margin: 1 + D_zᶻ }`
     /// when 1 + D_zᶻ ≤ `min_margin`, and with `ControlError::NonFinite` on non-finite input.
     #[inline(always)]
     pub fn new(
-        x: &RigidBodyState,
-        r: &ReferenceSample,
-        min_margin: f64,
+        x: &RigidBodyStateOf<T>,
+        r: &ReferenceSampleOf<T>,
+        min_margin: T,
     ) -> Result<Self, ControlError> {
         let d = r.world_from_reference.inverse() * x.world_from_body;
         let tilt_twist =
-            TiltTwist::from_rotation_with_margin(&d, min_margin).map_err(|e| match e {
+            TiltTwistOf::from_rotation_with_margin(&d, min_margin).map_err(|e| match e {
                 So3Error::Singular { margin } => ControlError::Singular {
                     singularity: Singularity::AntipodalThrust,
                     margin,
@@ -89,49 +90,49 @@ impl AttitudeError {
     /// D = R_Rᵀ R: body coordinates → reference coordinates.
     #[must_use]
     #[inline]
-    pub fn reference_from_body(&self) -> &Rotation3<f64> {
+    pub fn reference_from_body(&self) -> &Rotation3<T> {
         &self.reference_from_body
     }
 
     /// The tilt–twist decomposition of D.
     #[must_use]
     #[inline]
-    pub fn tilt_twist(&self) -> &TiltTwist {
+    pub fn tilt_twist(&self) -> &TiltTwistOf<T> {
         &self.tilt_twist
     }
 
     /// Dᵀω̄_R: the reference angular velocity in body coordinates, rad/s.
     #[must_use]
     #[inline]
-    pub fn omega_reference_body(&self) -> &Vector3<f64> {
+    pub fn omega_reference_body(&self) -> &Vector3<T> {
         &self.omega_reference_body
     }
 
     /// ω_D = ω − Dᵀω̄_R (14), body coordinates, rad/s.
     #[must_use]
     #[inline]
-    pub fn omega_error_body(&self) -> &Vector3<f64> {
+    pub fn omega_error_body(&self) -> &Vector3<T> {
         &self.omega_error_body
     }
 
     /// δ̇, rad/s.
     #[must_use]
     #[inline]
-    pub fn twist_rate(&self) -> f64 {
+    pub fn twist_rate(&self) -> T {
         self.twist_rate
     }
 
     /// D_zᶻ = ⟨ē_z, e_z⟩.
     #[must_use]
     #[inline]
-    pub fn thrust_axis_alignment(&self) -> f64 {
+    pub fn thrust_axis_alignment(&self) -> T {
         self.reference_from_body.matrix()[(2, 2)]
     }
 
     /// The tilt error α = ∠(ē_z, e_z) ∈ [0, π), rad ([`aerobat_so3::tilt_angle`] of D).
     #[must_use]
     #[inline]
-    pub fn tilt_angle(&self) -> f64 {
+    pub fn tilt_angle(&self) -> T {
         aerobat_so3::tilt_angle(&self.reference_from_body)
     }
 }
@@ -140,10 +141,10 @@ impl AttitudeError {
 /// reference sample), naming the first offending one. The fast path is one branch-free
 /// [`FiniteCheck`] over everything.
 #[inline(always)]
-pub(crate) fn check_finite(
-    x: &RigidBodyState,
-    z: &[f64],
-    r: &ReferenceSample,
+pub(crate) fn check_finite<T: Real>(
+    x: &RigidBodyStateOf<T>,
+    z: &[T],
+    r: &ReferenceSampleOf<T>,
 ) -> Result<(), ControlError> {
     let mut check = FiniteCheck::new();
     check
@@ -157,7 +158,13 @@ pub(crate) fn check_finite(
     }
     // Slow path: say which input it was.
     Err(ControlError::NonFinite {
-        what: if !aerobat_core::State::is_finite(x) {
+        what: if !FiniteCheck::new()
+            .vector(&x.position_world)
+            .vector(&x.velocity_world)
+            .vector(x.world_from_body.matrix())
+            .vector(&x.omega_body)
+            .all_finite()
+        {
             "rigid-body state"
         } else if !z.iter().all(|v| v.is_finite()) {
             "controller state"
@@ -168,15 +175,18 @@ pub(crate) fn check_finite(
 }
 
 /// The result of [`invert`]: the body angular acceleration and ξ̇₂ = f̈/m that realize a
-/// commanded r⁽⁴⁾ and δ̈.
+/// commanded r⁽⁴⁾ and δ̈, in the scalar `T` ([`Inversion`] is the `f64` one).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Inversion {
+pub struct InversionOf<T: Real> {
     /// ω̇ in body coordinates, rad/s².
-    pub angular_acceleration_body: Vector3<f64>,
+    pub angular_acceleration_body: Vector3<T>,
     /// ξ̇₂ = f̈/m, m/s⁴ (the dynamic feedback's input u; implied and unused by the quasi-static
     /// feedback).
-    pub xi2_dot: f64,
+    pub xi2_dot: T,
 }
+
+/// The inversion's result in `f64`.
+pub type Inversion = InversionOf<f64>;
 
 /// The inversion shared by both moving-frame feedbacks: given the specific thrust
 /// ξ = (ξ₁, ξ₂) = (f/m, ḟ/m), a commanded snap r⁽⁴⁾ (world, m/s⁴) and a commanded twist
@@ -209,19 +219,21 @@ pub struct Inversion {
 /// ```
 #[must_use]
 #[inline(always)]
-pub fn invert(
-    x: &RigidBodyState,
-    attitude: &AttitudeError,
-    xi: &Vector2<f64>,
-    snap_world: &Vector3<f64>,
-    twist_acceleration: f64,
-) -> Inversion {
+pub fn invert<T: Real>(
+    x: &RigidBodyStateOf<T>,
+    attitude: &AttitudeErrorOf<T>,
+    xi: &Vector2<T>,
+    snap_world: &Vector3<T>,
+    twist_acceleration: T,
+) -> InversionOf<T> {
     let w = &x.omega_body;
     let (xi1, xi2) = (xi.x, xi.y);
     // ω × e₃ = (ωʸ, −ωˣ, 0)
-    let w_e3 = Vector3::new(w.y, -w.x, 0.0);
-    let a = x.world_from_body.inverse() * snap_world - w.cross(&w_e3) * xi1 - w_e3 * (2.0 * xi2);
-    let inv_xi1 = 1.0 / xi1;
+    let w_e3 = Vector3::new(w.y, -w.x, T::zero());
+    let a = x.world_from_body.inverse() * snap_world
+        - w.cross(&w_e3) * xi1
+        - w_e3 * (T::from_f64(2.0) * xi2);
+    let inv_xi1 = T::one() / xi1;
     let wdot_x = -a.y * inv_xi1;
     let wdot_y = a.x * inv_xi1;
     // ω̇_D = ω̇ + c with c = ω × (Dᵀω̄_R) − Dᵀω̄̇_R.
@@ -235,7 +247,7 @@ pub fn invert(
     let wd_dot_y = wdot_y + c.y;
     let wd_dot_z =
         twist_acceleration - k * (bx * wd_dot_x + by * wd_dot_y) + k * bz_dot * attitude.twist_rate;
-    Inversion {
+    InversionOf {
         angular_acceleration_body: Vector3::new(wdot_x, wdot_y, wd_dot_z - c.z),
         xi2_dot: a.z,
     }
@@ -256,11 +268,11 @@ pub fn invert(
 /// ```
 #[must_use]
 #[inline]
-pub fn torque_for(
-    params: &RigidBodyParams,
-    omega_body: &Vector3<f64>,
-    angular_acceleration_body: &Vector3<f64>,
-) -> Vector3<f64> {
+pub fn torque_for<T: Real>(
+    params: &RigidBodyParamsOf<T>,
+    omega_body: &Vector3<T>,
+    angular_acceleration_body: &Vector3<T>,
+) -> Vector3<T> {
     params.inertia_times(angular_acceleration_body)
         + omega_body.cross(&params.inertia_times(omega_body))
 }
@@ -275,36 +287,36 @@ pub fn torque_for(
 /// order solves for it), so the jets A = Td̄, B = T²d̄, C = T³d̄ are kept as partial sums and
 /// completed as each d̄⁽ⁿ⁾ arrives: every cross product is formed once, 20 in all for the three
 /// orders against 34 for three separate applications of Tⁿ.
-pub(crate) struct Transport<'a> {
-    omega: &'a [Vector3<f64>; 4],
+pub(crate) struct Transport<'a, T: Real> {
+    omega: &'a [Vector3<T>; 4],
     /// d̄, d̄̇, d̄̈.
-    u: [Vector3<f64>; 3],
+    u: [Vector3<T>; 3],
     /// A⁽⁰⁾ = (Td̄)⁽⁰⁾, complete.
-    a0: Vector3<f64>,
+    a0: Vector3<T>,
     /// A⁽¹⁾ without d̄̈, then complete.
-    a1: Vector3<f64>,
+    a1: Vector3<T>,
     /// A⁽²⁾ without d̄⁽³⁾.
-    a2_partial: Vector3<f64>,
+    a2_partial: Vector3<T>,
     /// ω̄ × A⁽⁰⁾.
-    w0_a0: Vector3<f64>,
+    w0_a0: Vector3<T>,
     /// B⁽⁰⁾ = (T²d̄)⁽⁰⁾, complete.
-    b0: Vector3<f64>,
+    b0: Vector3<T>,
     /// B⁽¹⁾ without d̄⁽³⁾.
-    b1_partial: Vector3<f64>,
+    b1_partial: Vector3<T>,
     /// C⁽⁰⁾ = (T³d̄)⁽⁰⁾ without d̄⁽³⁾.
-    c0_partial: Vector3<f64>,
+    c0_partial: Vector3<T>,
 }
 
-impl<'a> Transport<'a> {
+impl<'a, T: Real> Transport<'a, T> {
     /// Starts from d̄, d̄̇ and Td̄ = d̄̇ + ω̄_R × d̄ (= R_Rᵀḋ, which the caller has); returns the
     /// transport and T²d̄ − d̄̈ (what the second-order force balance needs besides d̄̈).
     #[inline(always)]
     pub(crate) fn start(
-        omega: &'a [Vector3<f64>; 4],
-        u0: &Vector3<f64>,
-        u1: &Vector3<f64>,
-        a0: &Vector3<f64>,
-    ) -> (Self, Vector3<f64>) {
+        omega: &'a [Vector3<T>; 4],
+        u0: &Vector3<T>,
+        u1: &Vector3<T>,
+        a0: &Vector3<T>,
+    ) -> (Self, Vector3<T>) {
         let [w0, w1, ..] = omega;
         let a0 = *a0;
         let a1_partial = w0.cross(u1) + w1.cross(u0);
@@ -326,13 +338,13 @@ impl<'a> Transport<'a> {
 
     /// Adds d̄̈; returns T³d̄ − d̄⁽³⁾.
     #[inline(always)]
-    pub(crate) fn second(&mut self, u2: &Vector3<f64>) -> Vector3<f64> {
+    pub(crate) fn second(&mut self, u2: &Vector3<T>) -> Vector3<T> {
         let [w0, w1, w2, _] = self.omega;
         let [u0, u1, _] = self.u;
         self.u[2] = *u2;
         self.a1 += u2;
         self.b0 = self.a1 + self.w0_a0;
-        self.a2_partial = w0.cross(u2) + w1.cross(&u1) * 2.0 + w2.cross(&u0);
+        self.a2_partial = w0.cross(u2) + w1.cross(&u1) * T::from_f64(2.0) + w2.cross(&u0);
         self.b1_partial = self.a2_partial + w0.cross(&self.a1) + w1.cross(&self.a0);
         self.c0_partial = self.b1_partial + w0.cross(&self.b0);
         self.c0_partial
@@ -340,14 +352,18 @@ impl<'a> Transport<'a> {
 
     /// With d̄⁽³⁾ and d̄⁽⁴⁾, returns T⁴d̄ = R_Rᵀ d⁽⁴⁾.
     #[inline(always)]
-    pub(crate) fn fourth(&self, u3: &Vector3<f64>, u4: &Vector3<f64>) -> Vector3<f64> {
+    pub(crate) fn fourth(&self, u3: &Vector3<T>, u4: &Vector3<T>) -> Vector3<T> {
         let [w0, w1, w2, w3] = self.omega;
         let [u0, u1, u2] = &self.u;
         let a2 = self.a2_partial + u3;
         let b1 = self.b1_partial + u3;
         let c0 = self.c0_partial + u3;
-        let a3 = u4 + w0.cross(u3) + w1.cross(u2) * 3.0 + w2.cross(u1) * 3.0 + w3.cross(u0);
-        let b2 = a3 + w0.cross(&a2) + w1.cross(&self.a1) * 2.0 + w2.cross(&self.a0);
+        let a3 = u4
+            + w0.cross(u3)
+            + w1.cross(u2) * T::from_f64(3.0)
+            + w2.cross(u1) * T::from_f64(3.0)
+            + w3.cross(u0);
+        let b2 = a3 + w0.cross(&a2) + w1.cross(&self.a1) * T::from_f64(2.0) + w2.cross(&self.a0);
         let c1 = b2 + w0.cross(&b1) + w1.cross(&self.b0);
         c1 + w0.cross(&c0)
     }

@@ -16,6 +16,12 @@
 //! singular configurations ([`Thresholds`], [`BaselineThresholds`]) or non-finite input.
 //! Gravity is the reference sample's `gravity_world`.
 //!
+//! The moving-frame laws (plain and integral), the inversion and the rate command are generic
+//! over the scalar ([`Real`]): `DynamicFeedback` is `DynamicFeedbackOf<f64>`, bit for bit the
+//! law it was before it became generic, and `DynamicFeedbackOf<f32>` the same law in single
+//! precision for a flight controller's FPU (docs/embedded.md). Gains and thresholds are
+//! designed in `f64` and rounded once, at construction. The baselines are `f64`.
+//!
 //! # Example
 //! The dynamic feedback on a hover reference, started exactly on it: the error is zero, so the
 //! command is the nominal wrench (the weight, no torque). Everything comes from this crate's
@@ -42,8 +48,9 @@
 /// outputs), re-exported so a controller-only user needs no `aerobat-core` dependency of their
 /// own.
 pub use aerobat_core::{
-    ControlError, ControlOutput, Controller, Diagnostics, ReferenceOrder, ReferenceSample,
-    RigidBodyParams, RigidBodyState, STANDARD_GRAVITY, Singularity, Wrench, standard_gravity,
+    ControlError, ControlOutput, Controller, Diagnostics, DiagnosticsOf, Real, ReferenceOrder,
+    ReferenceSample, ReferenceSampleOf, RigidBodyParams, RigidBodyParamsOf, RigidBodyState,
+    RigidBodyStateOf, STANDARD_GRAVITY, Singularity, Wrench, WrenchOf, standard_gravity,
 };
 /// nalgebra, re-exported: the vector and matrix types of this crate's API are this version's
 /// (write `aerobat_control::nalgebra::Vector3` and no version of your own can mismatch).
@@ -70,7 +77,7 @@ pub use baselines::{
     LeeController, LeeDesired, LeeGains, MellingerController, MellingerGains, MellingerIntegral,
     MellingerState, mellinger_attitude_error, tilt_prioritized_split,
 };
-pub use dynamic::{DynamicFeedback, InitialThrust};
+pub use dynamic::{DynamicFeedback, DynamicFeedbackOf, InitialThrust};
 pub use error::ControlDesignError;
 pub use gains::{
     DEFAULT_POLE, DynamicGains, MIN_POLE_DECAY_RATE, Pole, QuasiStaticGains, ScalarGains,
@@ -78,17 +85,17 @@ pub use gains::{
 };
 pub use integral::{
     AntiWindup, DEFAULT_ESTIMATOR_POLE, Estimator, EstimatorKind, IntegralDynamicFeedback,
-    IntegralDynamicGains, IntegralGains, IntegralQuasiStaticFeedback, IntegralQuasiStaticGains,
-    IntegralState,
+    IntegralDynamicFeedbackOf, IntegralDynamicGains, IntegralGains, IntegralQuasiStaticFeedback,
+    IntegralQuasiStaticFeedbackOf, IntegralQuasiStaticGains, IntegralState, IntegralStateOf,
 };
-pub use inversion::{AttitudeError, Inversion, invert, torque_for};
+pub use inversion::{AttitudeError, AttitudeErrorOf, Inversion, InversionOf, invert, torque_for};
 #[cfg(feature = "std")]
 pub use law::{
     BuiltLaw, ControllerConfig, ControllerConfigError, ControllerKind, EstimatorConfig, Law,
     LawVisitor,
 };
-pub use quasi_static::QuasiStaticFeedback;
-pub use rate_command::RateCommand;
+pub use quasi_static::{QuasiStaticFeedback, QuasiStaticFeedbackOf};
+pub use rate_command::{RateCommand, RateCommandOf};
 pub use thresholds::{
     DEFAULT_ANTIPODAL_THRESHOLD, DEFAULT_FREE_FALL_THRESHOLD, DEFAULT_ORTHOGONAL_THRESHOLD,
     Thresholds,

@@ -4,14 +4,14 @@
 //! the thrust solved from the force balance (23) (the form of docs/derivation.md, which avoids errata 7 and 8).
 
 use aerobat_core::{
-    ControlError, ControlOutput, Controller, Diagnostics, ReferenceOrder, ReferenceSample,
-    RigidBodyParams, RigidBodyState, Singularity, Wrench,
+    ControlError, ControlOutput, Controller, DiagnosticsOf, Real, ReferenceOrder,
+    ReferenceSampleOf, RigidBodyParams, RigidBodyParamsOf, RigidBodyStateOf, Singularity, WrenchOf,
 };
 use nalgebra::{Rotation3, Vector2, Vector3};
 
 use crate::gains::QuasiStaticGains;
-use crate::inversion::{AttitudeError, Transport, check_finite, invert, torque_for};
-use crate::thresholds::Thresholds;
+use crate::inversion::{AttitudeErrorOf, Transport, check_finite, invert, torque_for};
+use crate::thresholds::{Limits, Thresholds};
 
 /// The quasi-static feedback (§4.2).
 ///
@@ -49,27 +49,44 @@ use crate::thresholds::Thresholds;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct QuasiStaticFeedback {
-    params: RigidBodyParams,
+pub struct QuasiStaticFeedbackOf<T: Real> {
+    params: RigidBodyParamsOf<T>,
     gains: QuasiStaticGains,
     thresholds: Thresholds,
+    /// `thresholds` in `T`.
+    limits: Limits<T>,
     /// Lateral Λ̄_{o,i} diagonals (x, y) for i = 0…3, cached from `gains`.
-    lambda_lateral: [Vector2<f64>; 4],
+    lambda_lateral: [Vector2<T>; 4],
+    /// λ_{z,0}, λ_{z,1}, cached from `gains`.
+    along: [T; 2],
+    /// λ_{δ,0}, λ_{δ,1}, cached from `gains`.
+    twist: [T; 2],
 }
 
-impl QuasiStaticFeedback {
+/// The quasi-static feedback in `f64`.
+pub type QuasiStaticFeedback = QuasiStaticFeedbackOf<f64>;
+
+impl<T: Real> QuasiStaticFeedbackOf<T> {
     /// The quasi-static feedback for the model `params` (the controller's own (m, Θ)) with
     /// `gains` and default [`Thresholds`].
     #[must_use]
     pub fn new(params: RigidBodyParams, gains: QuasiStaticGains) -> Self {
         let l = gains.lateral();
-        let lambda_lateral =
-            core::array::from_fn(|i| Vector2::new(l[0].coefficients()[i], l[1].coefficients()[i]));
+        let lambda_lateral = core::array::from_fn(|i| {
+            Vector2::new(
+                T::from_f64(l[0].coefficients()[i]),
+                T::from_f64(l[1].coefficients()[i]),
+            )
+        });
+        let thresholds = Thresholds::default();
         Self {
-            params,
+            params: params.cast(),
             gains,
-            thresholds: Thresholds::default(),
+            thresholds,
+            limits: thresholds.limits(),
             lambda_lateral,
+            along: gains.along().coefficients().map(T::from_f64),
+            twist: gains.twist().coefficients().map(T::from_f64),
         }
     }
 
@@ -88,12 +105,13 @@ impl QuasiStaticFeedback {
     #[must_use]
     pub fn with_thresholds(mut self, thresholds: Thresholds) -> Self {
         self.thresholds = thresholds;
+        self.limits = thresholds.limits();
         self
     }
 
-    /// The controller's model of the vehicle.
+    /// The controller's model of the vehicle (in its scalar).
     #[must_use]
-    pub fn params(&self) -> &RigidBodyParams {
+    pub fn params(&self) -> &RigidBodyParamsOf<T> {
         &self.params
     }
 
@@ -108,6 +126,11 @@ impl QuasiStaticFeedback {
     pub fn thresholds(&self) -> &Thresholds {
         &self.thresholds
     }
+
+    /// The thresholds in `T`.
+    pub(crate) fn limits(&self) -> &Limits<T> {
+        &self.limits
+    }
 }
 
 /// The frame in which the quasi-static error dynamics are written: the moving reference frame
@@ -115,62 +138,62 @@ impl QuasiStaticFeedback {
 /// ([`crate::InertialQuasiStatic`]). Everything the law needs about the frame is here, so that the
 /// reference-frame law performs exactly the floating-point operations it did before the frame
 /// became a parameter.
-pub(crate) struct ErrorFrame<'a> {
+pub(crate) struct ErrorFrame<'a, T: Real> {
     /// World coordinates → frame coordinates (R_Rᵀ, or I).
-    pub frame_from_world: Rotation3<f64>,
+    pub frame_from_world: Rotation3<T>,
     /// Frame coordinates → world coordinates (R_R, or I).
-    pub world_from_frame: &'a Rotation3<f64>,
+    pub world_from_frame: &'a Rotation3<T>,
     /// The frame's angular velocity in frame coordinates and its first three derivatives
     /// (ω̄_R …, or zeros).
-    pub omega: &'a [Vector3<f64>; 4],
+    pub omega: &'a [Vector3<T>; 4],
     /// Body coordinates → frame coordinates (D = R_Rᵀ R, or R).
-    pub frame_from_body: &'a Rotation3<f64>,
+    pub frame_from_body: &'a Rotation3<T>,
     /// The body thrust axis in frame coordinates (D_z, or R_z): its z component divides the
     /// thrust solve.
-    pub thrust_axis: Vector3<f64>,
+    pub thrust_axis: Vector3<T>,
     /// The singular set reported when that z component is within the orthogonal threshold of 0
     /// (margin: the z component).
     pub thrust_solve: Singularity,
 }
 
 /// What one quasi-static solve yields besides the wrench, for the diagnostics.
-pub(crate) struct QuasiStaticSolution {
+pub(crate) struct QuasiStaticSolution<T: Real> {
     /// The commanded thrust and torque.
-    pub wrench: Wrench,
+    pub wrench: WrenchOf<T>,
     /// ξ₁ = f/m, m/s² (m the model mass).
-    pub xi1: f64,
+    pub xi1: T,
     /// The z component of the body thrust axis in frame coordinates.
-    pub thrust_axis_z: f64,
+    pub thrust_axis_z: T,
     /// The position error in frame coordinates, m.
-    pub position_error_frame: Vector3<f64>,
+    pub position_error_frame: Vector3<T>,
     /// The twist error δ of D = R_Rᵀ R, rad.
-    pub twist: f64,
+    pub twist: T,
 }
 
-impl QuasiStaticFeedback {
+impl<T: Real> QuasiStaticFeedbackOf<T> {
     /// Steps 1–5 of the law with the error dynamics written in `frame` (the input is already
     /// checked finite and `attitude` is D = R_Rᵀ R, used by the torsion feedback), with the model
     /// and gains of `terms`. With k̂ ≠ 1 the force balance is solved for the estimated specific
     /// thrust σ = k̂ξ (R_Rᵀ(r̈_R − g − â) + R_Rᵀd̈ = D e₃σ₁ and its derivative), the inversion is
     /// in σ, and the thrust is f = mσ₁/k̂.
     #[inline(always)]
-    pub(crate) fn solve_in_frame<T: QuasiStaticTerms>(
+    pub(crate) fn solve_in_frame<Q: QuasiStaticTerms<T>>(
         &self,
-        x: &RigidBodyState,
-        r: &ReferenceSample,
-        attitude: &AttitudeError,
-        frame: &ErrorFrame<'_>,
-        terms: &T,
-    ) -> Result<QuasiStaticSolution, ControlError> {
+        x: &RigidBodyStateOf<T>,
+        r: &ReferenceSampleOf<T>,
+        attitude: &AttitudeErrorOf<T>,
+        frame: &ErrorFrame<'_, T>,
+        terms: &Q,
+    ) -> Result<QuasiStaticSolution<T>, ControlError> {
         let tt = attitude.tilt_twist();
         let d_z = frame.thrust_axis;
-        if !(d_z.z.abs() > self.thresholds.orthogonal()) {
+        if !(d_z.z.abs() > self.limits.orthogonal) {
             return Err(ControlError::Singular {
                 singularity: frame.thrust_solve,
-                margin: d_z.z,
+                margin: d_z.z.to_f64(),
             });
         }
-        let inv_dzz = 1.0 / d_z.z;
+        let inv_dzz = T::one() / d_z.z;
         let rd = &r.position_derivatives;
         let omega = frame.omega;
         let reference_from_world = frame.frame_from_world;
@@ -185,7 +208,7 @@ impl QuasiStaticFeedback {
         let a2 = reference_from_world * (rd[2] - terms.gravity_world(r));
         let (mut transport, k2) = Transport::start(omega, &jet[0], &jet[1], &velocity_error);
         let sigma1 = (a2.z + dz2 + k2.z) * inv_dzz;
-        let xi1 = if T::AUGMENTED {
+        let xi1 = if Q::AUGMENTED {
             sigma1 / terms.thrust_scale()
         } else {
             sigma1
@@ -195,10 +218,10 @@ impl QuasiStaticFeedback {
                 what: "specific thrust",
             });
         }
-        if !(xi1.abs() > self.thresholds.free_fall()) {
+        if !(xi1.abs() > self.limits.free_fall) {
             return Err(ControlError::Singular {
                 singularity: Singularity::FreeFall,
-                margin: xi1,
+                margin: xi1.to_f64(),
             });
         }
         jet[2] = Vector3::new(
@@ -208,9 +231,9 @@ impl QuasiStaticFeedback {
         );
         // 3. Its derivative: R_Rᵀr_R⁽³⁾ + d̄⁽³⁾ + K₃ = D(ω × e₃)ξ₁ + D_z ξ₂.
         let w = &x.omega_body;
-        let u = frame.frame_from_body * Vector3::new(w.y, -w.x, 0.0);
+        let u = frame.frame_from_body * Vector3::new(w.y, -w.x, T::zero());
         let mut dz3 = -(lz[1] * jet[2].z + lz[0] * jet[1].z);
-        if T::AUGMENTED {
+        if Q::AUGMENTED {
             dz3 -= terms.along_integral() * jet[0].z;
         }
         let k3 = transport.second(&jet[2]);
@@ -229,7 +252,7 @@ impl QuasiStaticFeedback {
             + l[1].component_mul(&lateral(1))
             + l[0].component_mul(&lateral(0)));
         let mut dz4 = -(lz[1] * jet[3].z + lz[0] * jet[2].z);
-        if T::AUGMENTED {
+        if Q::AUGMENTED {
             d4_lateral += terms.lateral_integral_term();
             dz4 -= terms.along_integral() * jet[1].z;
         }
@@ -245,7 +268,7 @@ impl QuasiStaticFeedback {
             delta_ddot,
         );
         // 5.
-        let wrench = Wrench::new(
+        let wrench = WrenchOf::new(
             self.params.mass() * xi1,
             torque_for(&self.params, w, &inv.angular_acceleration_body),
         );
@@ -266,67 +289,71 @@ impl QuasiStaticFeedback {
 /// the quasi-static solve: the thrust scale k̂ and additive acceleration â of the model, the
 /// gains and the integral terms. The plain law's [`Nominal`] has `AUGMENTED = false`, and then
 /// the solve is the plain law, operation for operation.
-pub(crate) trait QuasiStaticTerms {
+pub(crate) trait QuasiStaticTerms<T: Real> {
     /// `false` only for the plain law.
     const AUGMENTED: bool;
     /// k̂.
-    fn thrust_scale(&self) -> f64;
+    fn thrust_scale(&self) -> T;
     /// g + â, world coordinates, m/s².
-    fn gravity_world(&self, r: &ReferenceSample) -> Vector3<f64>;
+    fn gravity_world(&self, r: &ReferenceSampleOf<T>) -> Vector3<T>;
     /// The gains on (d̄ᶻ, d̄̇ᶻ) of (21a).
-    fn along_feedback(&self) -> [f64; 2];
+    fn along_feedback(&self) -> [T; 2];
     /// The commanded d̄̈ᶻ from d̄ᶻ, d̄̇ᶻ (with the integral term).
-    fn along_command(&self, d: f64, rate: f64) -> f64;
+    fn along_command(&self, d: T, rate: T) -> T;
     /// λ₋₁ of (21a) (used only when `AUGMENTED`).
-    fn along_integral(&self) -> f64;
+    fn along_integral(&self) -> T;
     /// Λ̄_{o,0…3}'s diagonals (x, y).
-    fn lateral(&self) -> &[Vector2<f64>; 4];
+    fn lateral(&self) -> &[Vector2<T>; 4];
     /// The integral term −Λ̄₋₁q̄ˣʸ of the commanded d̄⁽⁴⁾ˣʸ.
-    fn lateral_integral_term(&self) -> Vector2<f64>;
+    fn lateral_integral_term(&self) -> Vector2<T>;
     /// The commanded δ̈ from δ and δ̇.
-    fn twist_command(&self, delta: f64, rate: f64) -> f64;
+    fn twist_command(&self, delta: T, rate: T) -> T;
 }
 
 /// The plain law's terms.
-pub(crate) struct Nominal<'a>(pub &'a QuasiStaticFeedback);
+pub(crate) struct Nominal<'a, T: Real>(pub &'a QuasiStaticFeedbackOf<T>);
 
-impl QuasiStaticTerms for Nominal<'_> {
+impl<T: Real> QuasiStaticTerms<T> for Nominal<'_, T> {
     const AUGMENTED: bool = false;
     #[inline(always)]
-    fn thrust_scale(&self) -> f64 {
-        1.0
+    fn thrust_scale(&self) -> T {
+        T::one()
     }
     #[inline(always)]
-    fn gravity_world(&self, r: &ReferenceSample) -> Vector3<f64> {
+    fn gravity_world(&self, r: &ReferenceSampleOf<T>) -> Vector3<T> {
         r.gravity_world
     }
     #[inline(always)]
-    fn along_feedback(&self) -> [f64; 2] {
-        *self.0.gains.along().coefficients()
+    fn along_feedback(&self) -> [T; 2] {
+        self.0.along
+    }
+    /// −(λ_{z,0}d + λ_{z,1}ḋ), bit for bit [`crate::ScalarGains::command`].
+    #[inline(always)]
+    fn along_command(&self, d: T, rate: T) -> T {
+        let [l0, l1] = self.0.along;
+        -(l0 * d + l1 * rate)
     }
     #[inline(always)]
-    fn along_command(&self, d: f64, rate: f64) -> f64 {
-        self.0.gains.along().command(&[d, rate])
+    fn along_integral(&self) -> T {
+        T::zero()
     }
     #[inline(always)]
-    fn along_integral(&self) -> f64 {
-        0.0
-    }
-    #[inline(always)]
-    fn lateral(&self) -> &[Vector2<f64>; 4] {
+    fn lateral(&self) -> &[Vector2<T>; 4] {
         &self.0.lambda_lateral
     }
     #[inline(always)]
-    fn lateral_integral_term(&self) -> Vector2<f64> {
+    fn lateral_integral_term(&self) -> Vector2<T> {
         Vector2::zeros()
     }
+    /// −(λ_{δ,0}δ + λ_{δ,1}δ̇), bit for bit [`crate::ScalarGains::command`].
     #[inline(always)]
-    fn twist_command(&self, delta: f64, rate: f64) -> f64 {
-        self.0.gains.twist().command(&[delta, rate])
+    fn twist_command(&self, delta: T, rate: T) -> T {
+        let [l0, l1] = self.0.twist;
+        -(l0 * delta + l1 * rate)
     }
 }
 
-impl Controller for QuasiStaticFeedback {
+impl<T: Real> Controller<T> for QuasiStaticFeedbackOf<T> {
     type State = ();
 
     fn singularity_margin_meaning(&self) -> &'static str {
@@ -343,15 +370,15 @@ impl Controller for QuasiStaticFeedback {
         Some(Singularity::OrthogonalThrust)
     }
 
-    fn initial_state(&self, _t: f64, _x: &RigidBodyState, _r: &ReferenceSample) {}
+    fn initial_state(&self, _t: T, _x: &RigidBodyStateOf<T>, _r: &ReferenceSampleOf<T>) {}
 
     fn evaluate(
         &self,
-        _t: f64,
-        x: &RigidBodyState,
+        _t: T,
+        x: &RigidBodyStateOf<T>,
         _z: &(),
-        r: &ReferenceSample,
-    ) -> Result<ControlOutput<()>, ControlError> {
+        r: &ReferenceSampleOf<T>,
+    ) -> Result<ControlOutput<(), T>, ControlError> {
         // The transport terms need ω̄_R to its third derivative (r_R⁽⁶⁾).
         if r.order < ReferenceOrder::Full {
             return Err(ControlError::ReferenceOrder {
@@ -360,7 +387,7 @@ impl Controller for QuasiStaticFeedback {
             });
         }
         check_finite(x, &[], r)?;
-        let attitude = AttitudeError::new(x, r, self.thresholds.antipodal())?;
+        let attitude = AttitudeErrorOf::new(x, r, self.limits.antipodal)?;
         let frame = ErrorFrame {
             frame_from_world: r.world_from_reference.inverse(),
             world_from_frame: &r.world_from_reference,
@@ -370,7 +397,7 @@ impl Controller for QuasiStaticFeedback {
             thrust_solve: Singularity::OrthogonalThrust,
         };
         let s = self.solve_in_frame(x, r, &attitude, &frame, &Nominal(self))?;
-        let diagnostics = Diagnostics {
+        let diagnostics = DiagnosticsOf {
             tilt_angle: attitude.tilt_angle(),
             twist_angle: s.twist,
             thrust_axis_alignment: s.thrust_axis_z,

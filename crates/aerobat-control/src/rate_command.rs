@@ -5,10 +5,11 @@
 //! that ω̇ ([`RateCommand::advance_held`]), started at the measured rate, so that a rate loop
 //! that tracks ω_cmd perfectly flies the law unchanged.
 
-use aerobat_core::{RigidBodyParams, RigidBodyState, Wrench};
+use aerobat_core::{Real, RigidBodyParamsOf, RigidBodyStateOf, WrenchOf};
 use nalgebra::Vector3;
 
-/// One rate-loop command: what an inner rate loop needs from the tracking law.
+/// One rate-loop command: what an inner rate loop needs from the tracking law, in the law's
+/// scalar `T` ([`RateCommand`] is the `f64` one).
 ///
 /// # Example
 /// ```
@@ -26,26 +27,29 @@ use nalgebra::Vector3;
 /// # Ok::<(), aerobat_core::ParamError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RateCommand {
+pub struct RateCommandOf<T: Real> {
     /// Collective thrust, N.
-    pub thrust: f64,
+    pub thrust: T,
     /// The body-rate setpoint ω_cmd, body coordinates, rad/s.
-    pub omega_body: Vector3<f64>,
+    pub omega_body: Vector3<T>,
     /// The feed-forward ω̇ (the law's commanded angular acceleration), body coordinates,
     /// rad/s².
-    pub omega_dot_body: Vector3<f64>,
+    pub omega_dot_body: Vector3<T>,
 }
 
-impl RateCommand {
+/// The rate-loop command in `f64`.
+pub type RateCommand = RateCommandOf<f64>;
+
+impl<T: Real> RateCommandOf<T> {
     /// The rate command of a law's `wrench` at the measured state `x`, with the setpoint
     /// `omega_command_body` the law has integrated so far (rad/s, body coordinates); `params`
     /// is the law's own model.
     #[must_use]
     pub fn from_wrench(
-        params: &RigidBodyParams,
-        x: &RigidBodyState,
-        wrench: &Wrench,
-        omega_command_body: &Vector3<f64>,
+        params: &RigidBodyParamsOf<T>,
+        x: &RigidBodyStateOf<T>,
+        wrench: &WrenchOf<T>,
+        omega_command_body: &Vector3<T>,
     ) -> Self {
         let omega = &x.omega_body;
         let gyroscopic = omega.cross(&params.inertia_times(omega));
@@ -59,7 +63,7 @@ impl RateCommand {
     /// The setpoint one hold interval `h` (s) later: ω_cmd + h·ω̇, the exact integral of the
     /// held ω̇.
     #[must_use]
-    pub fn advance_held(&self, h: f64) -> Vector3<f64> {
+    pub fn advance_held(&self, h: T) -> Vector3<T> {
         self.omega_body + self.omega_dot_body * h
     }
 }

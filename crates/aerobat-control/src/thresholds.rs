@@ -1,7 +1,7 @@
 //! The distances to the singular sets at which the moving-frame feedbacks stop with a typed
 //! [`ControlError`](crate::ControlError) instead of dividing by (almost) zero.
 
-use aerobat_core::STANDARD_GRAVITY;
+use aerobat_core::{Real, STANDARD_GRAVITY};
 
 use crate::error::ControlDesignError;
 
@@ -95,6 +95,25 @@ impl Default for Thresholds {
             free_fall: DEFAULT_FREE_FALL_THRESHOLD,
             antipodal: DEFAULT_ANTIPODAL_THRESHOLD,
             orthogonal: DEFAULT_ORTHOGONAL_THRESHOLD,
+        }
+    }
+}
+
+/// The thresholds in a law's scalar `T`, cached at construction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Limits<T: Real> {
+    pub free_fall: T,
+    pub antipodal: T,
+    pub orthogonal: T,
+}
+
+impl Thresholds {
+    /// The thresholds in `T` (rounded to nearest).
+    pub(crate) fn limits<T: Real>(&self) -> Limits<T> {
+        Limits {
+            free_fall: T::from_f64(self.free_fall),
+            antipodal: T::from_f64(self.antipodal),
+            orthogonal: T::from_f64(self.orthogonal),
         }
     }
 }

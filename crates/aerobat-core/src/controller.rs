@@ -3,10 +3,11 @@
 //! state and a reference sample to a wrench, the derivative of its own state and diagnostics —
 //! or to a typed [`ControlError`] on a singular configuration. No NaN ever leaves a controller.
 
+use aerobat_so3::Real;
 use nalgebra::Vector3;
 
-use crate::reference::{ReferenceOrder, ReferenceSample};
-use crate::rigid_body::{RigidBodyState, Wrench};
+use crate::reference::{ReferenceOrder, ReferenceSampleOf};
+use crate::rigid_body::{RigidBodyStateOf, WrenchOf};
 use crate::state::State;
 
 /// Which singular set a control law met.
@@ -66,24 +67,28 @@ pub enum ControlError {
     },
 }
 
-/// What a controller reports on every evaluation.
+/// What a controller reports on every evaluation, in the scalar `T` of the law
+/// ([`Diagnostics`] is the `f64` one).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Diagnostics {
+pub struct DiagnosticsOf<T: Real> {
     /// Tilt error α = ∠(ē_z, e_z) ∈ [0, π], rad.
-    pub tilt_angle: f64,
+    pub tilt_angle: T,
     /// Twist error δ ∈ (−π, π] of D = P·Δ (0 where undefined, at α = π), rad.
-    pub twist_angle: f64,
+    pub twist_angle: T,
     /// D_zᶻ = ⟨ē_z, e_z⟩.
-    pub thrust_axis_alignment: f64,
+    pub thrust_axis_alignment: T,
     /// Distance to free fall: the specific thrust (ξ₁, or f/m) the law uses, m/s²; signed
     /// (negative for a thrust against body z), or a norm for laws that use one (‖F_d‖/m).
-    pub free_fall_margin: f64,
+    pub free_fall_margin: T,
     /// Distance to the law's own singular set (1 + D_zᶻ for the dynamic feedback, D_zᶻ for the
     /// quasi-static one, R_zᶻ for the inertial one, cos(pitch) for Euler angles).
-    pub singularity_margin: f64,
+    pub singularity_margin: T,
     /// d̄ = R_Rᵀ (r − r_R), the position error in reference coordinates, m.
-    pub position_error_reference: Vector3<f64>,
+    pub position_error_reference: Vector3<T>,
 }
+
+/// The diagnostics in `f64`.
+pub type Diagnostics = DiagnosticsOf<f64>;
 
 /// The integral and estimator states of a law that has them (the integral variants of the
 /// moving-frame laws), for traces and summaries; see [`Controller::integral_report`].
@@ -101,23 +106,28 @@ pub struct IntegralReport {
 }
 
 /// One controller evaluation: the wrench command, the derivative of the controller's own state,
-/// and diagnostics.
+/// and diagnostics, in the law's scalar `T` (default `f64`).
 #[derive(Debug, Clone)]
-pub struct ControlOutput<Z: State> {
+pub struct ControlOutput<Z: State<T>, T: Real = f64> {
     /// Commanded thrust and body torque.
-    pub wrench: Wrench,
+    pub wrench: WrenchOf<T>,
     /// dz/dt of the controller state.
     pub state_derivative: Z::Tangent,
     /// Diagnostics of this evaluation.
-    pub diagnostics: Diagnostics,
+    pub diagnostics: DiagnosticsOf<T>,
 }
 
 /// A continuous-time feedback law. Systems are immutable (`&self`); the simulator owns `z`.
-pub trait Controller {
+///
+/// Generic over the scalar `T` the law computes in ([`Real`]); the default, `f64`, is what the
+/// simulator flies (`C: Controller` means `Controller<f64>`). The moving-frame laws also
+/// implement it for `f32`, the scalar of a flight controller's FPU.
+pub trait Controller<T: Real = f64> {
     /// The controller's own state (`()` for static feedback).
-    type State: State;
+    type State: State<T>;
     /// The controller state to start from at time `t` (s), state `x` and reference `r`.
-    fn initial_state(&self, t: f64, x: &RigidBodyState, r: &ReferenceSample) -> Self::State;
+    fn initial_state(&self, t: T, x: &RigidBodyStateOf<T>, r: &ReferenceSampleOf<T>)
+    -> Self::State;
     /// The least [`ReferenceOrder`] `evaluate` needs; the simulator samples the reference to
     /// this order. The default, `Full`, is always safe; a law that reads no more than r_R⁽⁴⁾
     /// and ω̄̇_R says `Snap` and halves the cost of sampling. A law handed a sample of lower
@@ -147,28 +157,33 @@ pub trait Controller {
     /// Evaluates the law. Must not allocate or panic; never returns NaN.
     fn evaluate(
         &self,
-        t: f64,
-        x: &RigidBodyState,
+        t: T,
+        x: &RigidBodyStateOf<T>,
         z: &Self::State,
-        r: &ReferenceSample,
-    ) -> Result<ControlOutput<Self::State>, ControlError>;
+        r: &ReferenceSampleOf<T>,
+    ) -> Result<ControlOutput<Self::State, T>, ControlError>;
     /// Advances the controller state over a hold interval `h` with the command of `output` held
     /// (sampled-data mode). The default is one explicit Euler step `z ⊕ h·dz`; controllers whose
     /// state is a chain of integrators override it with the exact update.
     fn advance_held(
         &self,
         z: &Self::State,
-        output: &ControlOutput<Self::State>,
-        h: f64,
+        output: &ControlOutput<Self::State, T>,
+        h: T,
     ) -> Self::State {
         z.retract(&output.state_derivative, h)
     }
 }
 
 /// A shared reference to a controller is a controller (so several simulations can borrow one).
-impl<C: Controller + ?Sized> Controller for &C {
+impl<T: Real, C: Controller<T> + ?Sized> Controller<T> for &C {
     type State = C::State;
-    fn initial_state(&self, t: f64, x: &RigidBodyState, r: &ReferenceSample) -> Self::State {
+    fn initial_state(
+        &self,
+        t: T,
+        x: &RigidBodyStateOf<T>,
+        r: &ReferenceSampleOf<T>,
+    ) -> Self::State {
         (**self).initial_state(t, x, r)
     }
     fn reference_order(&self) -> ReferenceOrder {
@@ -185,18 +200,18 @@ impl<C: Controller + ?Sized> Controller for &C {
     }
     fn evaluate(
         &self,
-        t: f64,
-        x: &RigidBodyState,
+        t: T,
+        x: &RigidBodyStateOf<T>,
         z: &Self::State,
-        r: &ReferenceSample,
-    ) -> Result<ControlOutput<Self::State>, ControlError> {
+        r: &ReferenceSampleOf<T>,
+    ) -> Result<ControlOutput<Self::State, T>, ControlError> {
         (**self).evaluate(t, x, z, r)
     }
     fn advance_held(
         &self,
         z: &Self::State,
-        output: &ControlOutput<Self::State>,
-        h: f64,
+        output: &ControlOutput<Self::State, T>,
+        h: T,
     ) -> Self::State {
         (**self).advance_held(z, output, h)
     }

@@ -3,9 +3,11 @@
 //! of one product v·0 into a word; the answer is one bit test at the end — no comparison per value
 //! and no floating-point dependency chain (a chain of `acc += v·0` costs four cycles a value).
 
+use aerobat_so3::Real;
 use nalgebra::SMatrix;
 
-/// The exponent field of an IEEE-754 double.
+/// The exponent field of an IEEE-754 double (where [`Real::non_finite_bits`] puts the exponent
+/// field of any scalar).
 const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
 
 /// Accumulates whether every value seen is finite.
@@ -35,16 +37,16 @@ impl FiniteCheck {
         Self(0)
     }
 
-    /// Takes one value.
+    /// Takes one value (of any [`Real`] scalar).
     #[inline(always)]
-    pub fn scalar(&mut self, value: f64) -> &mut Self {
-        self.0 |= (value * 0.0).to_bits();
+    pub fn scalar<T: Real>(&mut self, value: T) -> &mut Self {
+        self.0 |= value.non_finite_bits();
         self
     }
 
     /// Takes every value of a slice.
     #[inline(always)]
-    pub fn slice(&mut self, values: &[f64]) -> &mut Self {
+    pub fn slice<T: Real>(&mut self, values: &[T]) -> &mut Self {
         for &v in values {
             self.scalar(v);
         }
@@ -53,15 +55,18 @@ impl FiniteCheck {
 
     /// Takes every entry of a fixed-size vector or matrix.
     #[inline(always)]
-    pub fn vector<const R: usize, const C: usize>(&mut self, m: &SMatrix<f64, R, C>) -> &mut Self {
+    pub fn vector<T: Real, const R: usize, const C: usize>(
+        &mut self,
+        m: &SMatrix<T, R, C>,
+    ) -> &mut Self {
         self.slice(m.as_slice())
     }
 
     /// Takes every entry of an array of fixed-size vectors or matrices.
     #[inline(always)]
-    pub fn vectors<const R: usize, const C: usize>(
+    pub fn vectors<T: Real, const R: usize, const C: usize>(
         &mut self,
-        ms: &[SMatrix<f64, R, C>],
+        ms: &[SMatrix<T, R, C>],
     ) -> &mut Self {
         for m in ms {
             self.vector(m);

@@ -20,13 +20,21 @@ mod reference;
 mod rigid_body;
 mod state;
 
+/// The scalar the law-facing types are generic over (`f64`, the default, or `f32`).
+pub use aerobat_so3::Real;
 pub use controller::{
-    ControlError, ControlOutput, Controller, Diagnostics, IntegralReport, Singularity,
+    ControlError, ControlOutput, Controller, Diagnostics, DiagnosticsOf, IntegralReport,
+    Singularity,
 };
 pub use finite::FiniteCheck;
 pub use plant::{Actuation, Plant, PlantOutput};
-pub use reference::{Reference, ReferenceError, ReferenceOrder, ReferenceSample};
-pub use rigid_body::{ParamError, RigidBodyParams, RigidBodyState, RigidBodyTangent, Wrench};
+pub use reference::{
+    Reference, ReferenceError, ReferenceOrder, ReferenceSample, ReferenceSampleOf,
+};
+pub use rigid_body::{
+    ParamError, RigidBodyParams, RigidBodyParamsOf, RigidBodyState, RigidBodyStateOf,
+    RigidBodyTangent, Wrench, WrenchOf,
+};
 pub use state::{State, Tangent};
 
 use nalgebra::Vector3;

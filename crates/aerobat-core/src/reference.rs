@@ -2,10 +2,11 @@
 //! reference (r_R, R_R) with every derivative the controllers need — or a typed
 //! [`ReferenceError`] where the reference is undefined (free fall, singular heading).
 
+use aerobat_so3::Real;
 use nalgebra::{Rotation3, Vector3};
 
 use crate::finite::FiniteCheck;
-use crate::rigid_body::{RigidBodyParams, Wrench};
+use crate::rigid_body::{RigidBodyParamsOf, WrenchOf};
 
 /// How much of a [`ReferenceSample`] its consumer needs. Ordered: `Snap < Full`, and a
 /// reference asked for one order may always return a higher one.
@@ -44,7 +45,8 @@ impl core::fmt::Display for ReferenceOrder {
 /// [`ReferenceSample::order`].
 ///
 /// Everything here is mass-free; the nominal wrench of a particular vehicle is
-/// [`ReferenceSample::nominal_wrench`].
+/// [`ReferenceSampleOf::nominal_wrench`]. Generic over the scalar `T` ([`Real`]) for the laws
+/// that run in `f32`; [`ReferenceSample`] is the `f64` sample every reference produces.
 ///
 /// # Example
 /// ```
@@ -54,25 +56,29 @@ impl core::fmt::Display for ReferenceOrder {
 /// assert_eq!(r.specific_thrust[0], 9.81);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ReferenceSample {
+pub struct ReferenceSampleOf<T: Real> {
     /// Time, s.
-    pub t: f64,
+    pub t: T,
     /// r_R, ṙ_R, …, r_R⁽⁶⁾ in world coordinates (m, m/s, …, m/s⁶).
-    pub position_derivatives: [Vector3<f64>; 7],
+    pub position_derivatives: [Vector3<T>; 7],
     /// R_R: reference coordinates → world coordinates; its last column is the reference thrust
     /// axis ē_z = (r̈_R − g)/‖r̈_R − g‖.
-    pub world_from_reference: Rotation3<f64>,
+    pub world_from_reference: Rotation3<T>,
     /// ω̄_R = vee(R_Rᵀ Ṙ_R) and its first three time derivatives, reference coordinates
     /// (rad/s, rad/s², rad/s³, rad/s⁴).
-    pub omega_derivatives: [Vector3<f64>; 4],
+    pub omega_derivatives: [Vector3<T>; 4],
     /// The nominal specific thrust f_R/m = ‖r̈_R − g‖ and its first two time derivatives
     /// (m/s², m/s³, m/s⁴).
-    pub specific_thrust: [f64; 3],
+    pub specific_thrust: [T; 3],
     /// The gravity vector the reference was planned for, world coordinates, m/s².
-    pub gravity_world: Vector3<f64>,
+    pub gravity_world: Vector3<T>,
     /// Which entries are meaningful (see [`ReferenceOrder`]); entries above it are zero.
     pub order: ReferenceOrder,
 }
+
+/// The reference sample in `f64`: what a [`Reference`] produces and the simulator hands to a
+/// controller.
+pub type ReferenceSample = ReferenceSampleOf<f64>;
 
 impl ReferenceSample {
     /// A hover reference at `position_world` with heading `yaw` (rad) about world z; gravity
@@ -96,7 +102,9 @@ impl ReferenceSample {
             order: ReferenceOrder::Full,
         }
     }
+}
 
+impl<T: Real> ReferenceSampleOf<T> {
     /// A sample buffer to sample into ([`Reference::sample_into`]): time 0, every derivative,
     /// the specific thrust and gravity zero, R_R the identity, order `Full`. It is no
     /// reference anyone can fly (it is in free fall); a reference overwrites it.
@@ -112,48 +120,78 @@ impl ReferenceSample {
     #[inline]
     pub fn zeroed() -> Self {
         Self {
-            t: 0.0,
+            t: T::zero(),
             position_derivatives: [Vector3::zeros(); 7],
             world_from_reference: Rotation3::identity(),
             omega_derivatives: [Vector3::zeros(); 4],
-            specific_thrust: [0.0; 3],
+            specific_thrust: [T::zero(); 3],
             gravity_world: Vector3::zeros(),
             order: ReferenceOrder::Full,
+        }
+    }
+
+    /// The same sample in the scalar `U`, every entry rounded to nearest (`f64` → `f32`) or
+    /// exact (`f32` → `f64`, `f64` → `f64`).
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_core::{ReferenceSample, ReferenceSampleOf, standard_gravity};
+    /// use nalgebra::Vector3;
+    /// let r = ReferenceSample::hover(0.0, Vector3::new(0.0, 0.0, 1.0), 0.3, standard_gravity());
+    /// let single: ReferenceSampleOf<f32> = r.cast();
+    /// assert_eq!(single.specific_thrust[0], 9.81_f32);
+    /// assert_eq!(single.cast::<f64>().position(), r.position());
+    /// ```
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> ReferenceSampleOf<U> {
+        let v = |v: &Vector3<T>| v.map(|c| U::from_f64(c.to_f64()));
+        ReferenceSampleOf {
+            t: U::from_f64(self.t.to_f64()),
+            position_derivatives: self.position_derivatives.map(|d| v(&d)),
+            world_from_reference: Rotation3::from_matrix_unchecked(
+                self.world_from_reference
+                    .matrix()
+                    .map(|c| U::from_f64(c.to_f64())),
+            ),
+            omega_derivatives: self.omega_derivatives.map(|d| v(&d)),
+            specific_thrust: self.specific_thrust.map(|c| U::from_f64(c.to_f64())),
+            gravity_world: v(&self.gravity_world),
+            order: self.order,
         }
     }
 
     /// r_R, m.
     #[must_use]
     #[inline]
-    pub fn position(&self) -> &Vector3<f64> {
+    pub fn position(&self) -> &Vector3<T> {
         &self.position_derivatives[0]
     }
 
     /// ṙ_R, m/s.
     #[must_use]
     #[inline]
-    pub fn velocity(&self) -> &Vector3<f64> {
+    pub fn velocity(&self) -> &Vector3<T> {
         &self.position_derivatives[1]
     }
 
     /// r̈_R, m/s².
     #[must_use]
     #[inline]
-    pub fn acceleration(&self) -> &Vector3<f64> {
+    pub fn acceleration(&self) -> &Vector3<T> {
         &self.position_derivatives[2]
     }
 
     /// ω̄_R in reference coordinates, rad/s.
     #[must_use]
     #[inline]
-    pub fn omega_reference(&self) -> &Vector3<f64> {
+    pub fn omega_reference(&self) -> &Vector3<T> {
         &self.omega_derivatives[0]
     }
 
     /// The reference thrust axis ē_z in world coordinates.
     #[must_use]
     #[inline]
-    pub fn thrust_axis_world(&self) -> Vector3<f64> {
+    pub fn thrust_axis_world(&self) -> Vector3<T> {
         self.world_from_reference.matrix().column(2).into_owned()
     }
 
@@ -171,10 +209,10 @@ impl ReferenceSample {
     /// # Ok::<(), aerobat_core::ParamError>(())
     /// ```
     #[must_use]
-    pub fn nominal_wrench(&self, params: &RigidBodyParams) -> Wrench {
+    pub fn nominal_wrench(&self, params: &RigidBodyParamsOf<T>) -> WrenchOf<T> {
         let w = &self.omega_derivatives[0];
         let theta = params.inertia();
-        Wrench::new(
+        WrenchOf::new(
             params.mass() * self.specific_thrust[0],
             theta * self.omega_derivatives[1] + w.cross(&(theta * w)),
         )

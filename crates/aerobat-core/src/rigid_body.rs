@@ -2,6 +2,7 @@
 //! an integrator advances it with, its validated mass properties, and the wrench (collective
 //! thrust along body z and body torque) that plants take and controllers produce.
 
+use aerobat_so3::Real;
 use nalgebra::{Matrix3, Rotation3, SymmetricEigen, Vector3};
 
 use crate::finite::FiniteCheck;
@@ -9,6 +10,8 @@ use crate::state::{State, Tangent};
 
 /// The state of a rigid body: `position_world` r, `velocity_world` v = ṙ, `world_from_body` R
 /// (columns are the body axes in world coordinates) and `omega_body` ω with Ṙ = R·hat(ω).
+/// Generic over the scalar `T` ([`Real`]); [`RigidBodyState`] is the `f64` state the simulator
+/// integrates.
 ///
 /// # Example
 /// ```
@@ -18,25 +21,28 @@ use crate::state::{State, Tangent};
 /// assert_eq!(x.velocity_world, Vector3::zeros());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RigidBodyState {
+pub struct RigidBodyStateOf<T: Real> {
     /// Position of the center of mass, world coordinates, m.
-    pub position_world: Vector3<f64>,
+    pub position_world: Vector3<T>,
     /// Velocity of the center of mass, world coordinates, m/s.
-    pub velocity_world: Vector3<f64>,
+    pub velocity_world: Vector3<T>,
     /// Attitude R: body coordinates → world coordinates.
-    pub world_from_body: Rotation3<f64>,
+    pub world_from_body: Rotation3<T>,
     /// Angular velocity ω in body coordinates, rad/s.
-    pub omega_body: Vector3<f64>,
+    pub omega_body: Vector3<T>,
 }
 
-impl RigidBodyState {
+/// The rigid-body state in `f64`.
+pub type RigidBodyState = RigidBodyStateOf<f64>;
+
+impl<T: Real> RigidBodyStateOf<T> {
     /// A state from its four parts.
     #[must_use]
     pub fn new(
-        position_world: Vector3<f64>,
-        velocity_world: Vector3<f64>,
-        world_from_body: Rotation3<f64>,
-        omega_body: Vector3<f64>,
+        position_world: Vector3<T>,
+        velocity_world: Vector3<T>,
+        world_from_body: Rotation3<T>,
+        omega_body: Vector3<T>,
     ) -> Self {
         Self {
             position_world,
@@ -48,7 +54,7 @@ impl RigidBodyState {
 
     /// At rest at `position_world`, level (R = I), not rotating.
     #[must_use]
-    pub fn at_rest(position_world: Vector3<f64>) -> Self {
+    pub fn at_rest(position_world: Vector3<T>) -> Self {
         Self::new(
             position_world,
             Vector3::zeros(),
@@ -73,7 +79,7 @@ impl RigidBodyState {
     /// assert_eq!(x.omega_body, *sample.omega_reference());
     /// ```
     #[must_use]
-    pub fn on_reference(sample: &crate::ReferenceSample) -> Self {
+    pub fn on_reference(sample: &crate::ReferenceSampleOf<T>) -> Self {
         Self::new(
             *sample.position(),
             *sample.velocity(),
@@ -85,8 +91,33 @@ impl RigidBodyState {
     /// The body thrust axis R·e_z in world coordinates.
     #[must_use]
     #[inline]
-    pub fn thrust_axis_world(&self) -> Vector3<f64> {
+    pub fn thrust_axis_world(&self) -> Vector3<T> {
         self.world_from_body.matrix().column(2).into_owned()
+    }
+
+    /// The same state in the scalar `U`, every entry rounded to nearest (or exact).
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_core::{RigidBodyState, RigidBodyStateOf};
+    /// use nalgebra::Vector3;
+    /// let x = RigidBodyState::at_rest(Vector3::new(0.1, 2.0, 3.0));
+    /// let single: RigidBodyStateOf<f32> = x.cast();
+    /// assert_eq!(single.position_world.x, 0.1_f32);
+    /// ```
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> RigidBodyStateOf<U> {
+        let v = |v: &Vector3<T>| v.map(|c| U::from_f64(c.to_f64()));
+        RigidBodyStateOf {
+            position_world: v(&self.position_world),
+            velocity_world: v(&self.velocity_world),
+            world_from_body: Rotation3::from_matrix_unchecked(
+                self.world_from_body
+                    .matrix()
+                    .map(|c| U::from_f64(c.to_f64())),
+            ),
+            omega_body: v(&self.omega_body),
+        }
     }
 }
 
@@ -175,7 +206,8 @@ impl State for RigidBodyState {
     }
 }
 
-/// The collective thrust f along body z (N) and the body torque τ (N·m).
+/// The collective thrust f along body z (N) and the body torque τ (N·m), in the scalar `T`
+/// ([`Wrench`] is the `f64` one).
 ///
 /// # Example
 /// ```
@@ -184,17 +216,20 @@ impl State for RigidBodyState {
 /// assert_eq!(w.torque_body.norm(), 0.0);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Wrench {
+pub struct WrenchOf<T: Real> {
     /// Collective thrust along body e_z, N.
-    pub thrust: f64,
+    pub thrust: T,
     /// Torque in body coordinates, N·m.
-    pub torque_body: Vector3<f64>,
+    pub torque_body: Vector3<T>,
 }
 
-impl Wrench {
+/// The wrench in `f64`.
+pub type Wrench = WrenchOf<f64>;
+
+impl<T: Real> WrenchOf<T> {
     /// A wrench from thrust and body torque.
     #[must_use]
-    pub fn new(thrust: f64, torque_body: Vector3<f64>) -> Self {
+    pub fn new(thrust: T, torque_body: Vector3<T>) -> Self {
         Self {
             thrust,
             torque_body,
@@ -203,7 +238,7 @@ impl Wrench {
 
     /// Thrust and no torque.
     #[must_use]
-    pub fn thrust_only(thrust: f64) -> Self {
+    pub fn thrust_only(thrust: T) -> Self {
         Self::new(thrust, Vector3::zeros())
     }
 
@@ -258,6 +293,8 @@ pub enum ParamError {
 
 /// Validated mass properties: mass m > 0 and a symmetric positive-definite inertia Θ (body
 /// coordinates) whose principal moments satisfy the triangle inequality. Θ⁻¹ is computed once.
+/// Validated in `f64` ([`RigidBodyParams`]); [`RigidBodyParamsOf::cast`] gives the same
+/// parameters in another scalar for a law that runs in it.
 ///
 /// # Example
 /// ```
@@ -269,14 +306,17 @@ pub enum ParamError {
 /// # Ok::<(), aerobat_core::ParamError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RigidBodyParams {
-    mass: f64,
-    inertia: Matrix3<f64>,
-    inertia_inverse: Matrix3<f64>,
+pub struct RigidBodyParamsOf<T: Real> {
+    mass: T,
+    inertia: Matrix3<T>,
+    inertia_inverse: Matrix3<T>,
     /// Every off-diagonal entry of Θ is exactly zero (principal axes): products with Θ and
     /// Θ⁻¹ are then three multiplications.
     diagonal: bool,
 }
+
+/// The validated mass properties in `f64`.
+pub type RigidBodyParams = RigidBodyParamsOf<f64>;
 
 impl RigidBodyParams {
     /// Validates mass (kg) and inertia (kg·m², body coordinates).
@@ -342,25 +382,50 @@ impl RigidBodyParams {
             Matrix3::from_diagonal(&Vector3::new(moments[0], moments[1], moments[2])),
         )
     }
+}
+
+impl<T: Real> RigidBodyParamsOf<T> {
+    /// The same parameters in the scalar `U` (mass, Θ and the `f64` Θ⁻¹ rounded to nearest),
+    /// for a law that runs in `U`.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_core::RigidBodyParams;
+    /// let p = RigidBodyParams::diagonal(0.8, [0.005, 0.005, 0.009])?;
+    /// let single = p.cast::<f32>();
+    /// assert_eq!(single.mass(), 0.8_f32);
+    /// assert_eq!(single.inertia_inverse()[(2, 2)], (1.0 / 0.009_f64) as f32);
+    /// # Ok::<(), aerobat_core::ParamError>(())
+    /// ```
+    #[must_use]
+    pub fn cast<U: Real>(&self) -> RigidBodyParamsOf<U> {
+        let m = |m: &Matrix3<T>| m.map(|c| U::from_f64(c.to_f64()));
+        RigidBodyParamsOf {
+            mass: U::from_f64(self.mass.to_f64()),
+            inertia: m(&self.inertia),
+            inertia_inverse: m(&self.inertia_inverse),
+            diagonal: self.diagonal,
+        }
+    }
 
     /// Mass m, kg.
     #[must_use]
     #[inline]
-    pub fn mass(&self) -> f64 {
+    pub fn mass(&self) -> T {
         self.mass
     }
 
     /// Inertia Θ in body coordinates, kg·m².
     #[must_use]
     #[inline]
-    pub fn inertia(&self) -> &Matrix3<f64> {
+    pub fn inertia(&self) -> &Matrix3<T> {
         &self.inertia
     }
 
     /// Θ⁻¹, computed at construction.
     #[must_use]
     #[inline]
-    pub fn inertia_inverse(&self) -> &Matrix3<f64> {
+    pub fn inertia_inverse(&self) -> &Matrix3<T> {
         &self.inertia_inverse
     }
 
@@ -380,7 +445,7 @@ impl RigidBodyParams {
     /// ```
     #[must_use]
     #[inline(always)]
-    pub fn inertia_times(&self, v: &Vector3<f64>) -> Vector3<f64> {
+    pub fn inertia_times(&self, v: &Vector3<T>) -> Vector3<T> {
         self.times(&self.inertia, v)
     }
 
@@ -388,14 +453,14 @@ impl RigidBodyParams {
     /// [`RigidBodyParams::inertia_times`].
     #[must_use]
     #[inline(always)]
-    pub fn inertia_inverse_times(&self, v: &Vector3<f64>) -> Vector3<f64> {
+    pub fn inertia_inverse_times(&self, v: &Vector3<T>) -> Vector3<T> {
         self.times(&self.inertia_inverse, v)
     }
 
     /// `m · v` for Θ or Θ⁻¹: only the diagonal products when Θ is diagonal (then so is Θ⁻¹),
     /// bit for bit the full product there.
     #[inline(always)]
-    fn times(&self, m: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    fn times(&self, m: &Matrix3<T>, v: &Vector3<T>) -> Vector3<T> {
         if self.diagonal {
             m.diagonal().component_mul(v)
         } else {

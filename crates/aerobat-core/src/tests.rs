@@ -25,7 +25,7 @@ fn vector_and_tuple_states_retract_linearly() {
     assert_eq!(acc, dx);
     assert_eq!(dx.bracket(&dx).0, Vector3::zeros());
     let unit: () = ().retract(&(), 1.0);
-    assert!(State::is_finite(&unit));
+    assert!(State::<f64>::is_finite(&unit));
 }
 
 #[test]

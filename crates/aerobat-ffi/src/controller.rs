@@ -3,32 +3,51 @@
 //! last evaluation (the held command of the sampled-data loop) and the rate-loop setpoint — all
 //! in one value that lives in the caller's `AerobatController` memory. The sampled-data
 //! semantics are the Rust simulator's: evaluate at t_k, hold, then advance z by the exact
-//! zero-order-hold update `Controller::advance_held`.
+//! zero-order-hold update `Controller::advance_held`. Generic over the scalar the law computes
+//! in: `Inner<f64>` behind `AerobatController`, `Inner<f32>` behind `AerobatControllerF32`.
 
 use aerobat_control::{
-    AntiWindup, DynamicFeedback, DynamicGains, Estimator, EstimatorKind, IntegralDynamicFeedback,
-    IntegralDynamicGains, IntegralQuasiStaticFeedback, IntegralQuasiStaticGains, Pole,
-    QuasiStaticFeedback, QuasiStaticGains, RateCommand, Thresholds,
+    AntiWindup, DynamicFeedbackOf, DynamicGains, Estimator, EstimatorKind,
+    IntegralDynamicFeedbackOf, IntegralDynamicGains, IntegralQuasiStaticFeedbackOf,
+    IntegralQuasiStaticGains, Pole, QuasiStaticFeedbackOf, QuasiStaticGains, RateCommandOf,
+    Thresholds,
 };
 use aerobat_core::{
-    ControlError, ControlOutput, Controller, Diagnostics, RigidBodyParams, RigidBodyState,
-    Singularity, Wrench,
+    ControlError, ControlOutput, Controller, DiagnosticsOf, Real, ReferenceSampleOf,
+    RigidBodyParams, RigidBodyParamsOf, RigidBodyStateOf, Singularity, WrenchOf,
 };
 use nalgebra::Vector3;
 
 use crate::types::*;
 
-/// Written first in a created controller; anything else there is not one.
-pub(crate) const CREATED_TAG: u64 = 0x6165_726f_6261_7431; // "aerobat1"
-
-/// A law with its state and the output of its last evaluation.
-pub(crate) struct Slot<C: Controller> {
-    law: C,
-    state: Option<C::State>,
-    pending: Option<ControlOutput<C::State>>,
+/// A scalar of the ABI (`double` or `float`), with what tells its controllers apart.
+pub(crate) trait AbiScalar: Real {
+    /// Written first in a created controller of this scalar; anything else there is not one.
+    const CREATED_TAG: u64;
+    /// Largest |RᵀR − I| entry accepted as a rotation.
+    const ROTATION_TOLERANCE: f64;
 }
 
-impl<C: Controller> Slot<C> {
+impl AbiScalar for f64 {
+    const CREATED_TAG: u64 = 0x6165_726f_6261_7431; // "aerobat1"
+    const ROTATION_TOLERANCE: f64 = 1e-6;
+}
+
+/// A rotation rounded to `float` from an orthonormal `double` one is orthonormal to ≈ 1e-7 per
+/// entry, and one normalized in `float` arithmetic to a few times that.
+impl AbiScalar for f32 {
+    const CREATED_TAG: u64 = 0x6165_726f_6261_7466; // "aerobatf"
+    const ROTATION_TOLERANCE: f64 = 1e-5;
+}
+
+/// A law with its state and the output of its last evaluation.
+pub(crate) struct Slot<T: Real, C: Controller<T>> {
+    law: C,
+    state: Option<C::State>,
+    pending: Option<ControlOutput<C::State, T>>,
+}
+
+impl<T: Real, C: Controller<T>> Slot<T, C> {
     fn new(law: C) -> Self {
         Self {
             law,
@@ -37,16 +56,16 @@ impl<C: Controller> Slot<C> {
         }
     }
 
-    fn reset(&mut self, x: &RigidBodyState, r: &aerobat_core::ReferenceSample) {
+    fn reset(&mut self, x: &RigidBodyStateOf<T>, r: &ReferenceSampleOf<T>) {
         self.state = Some(self.law.initial_state(r.t, x, r));
         self.pending = None;
     }
 
     fn evaluate(
         &mut self,
-        x: &RigidBodyState,
-        r: &aerobat_core::ReferenceSample,
-    ) -> Result<(Wrench, Diagnostics), Failure> {
+        x: &RigidBodyStateOf<T>,
+        r: &ReferenceSampleOf<T>,
+    ) -> Result<(WrenchOf<T>, DiagnosticsOf<T>), Failure> {
         let Some(z) = &self.state else {
             return Err(Failure::Status(AEROBAT_STATUS_NOT_STARTED));
         };
@@ -57,7 +76,7 @@ impl<C: Controller> Slot<C> {
         Ok(result)
     }
 
-    fn advance(&mut self, h: f64) -> AerobatStatus {
+    fn advance(&mut self, h: T) -> AerobatStatus {
         match (&self.state, self.pending.take()) {
             (Some(z), Some(out)) => {
                 self.state = Some(self.law.advance_held(z, &out, h));
@@ -72,11 +91,11 @@ impl<C: Controller> Slot<C> {
 /// The four law variants.
 // Inline by design: the controller lives in fixed caller memory, there is nothing to box into.
 #[allow(clippy::large_enum_variant)]
-pub(crate) enum Law {
-    Dynamic(Slot<DynamicFeedback>),
-    QuasiStatic(Slot<QuasiStaticFeedback>),
-    IntegralDynamic(Slot<IntegralDynamicFeedback>),
-    IntegralQuasiStatic(Slot<IntegralQuasiStaticFeedback>),
+pub(crate) enum Law<T: Real> {
+    Dynamic(Slot<T, DynamicFeedbackOf<T>>),
+    QuasiStatic(Slot<T, QuasiStaticFeedbackOf<T>>),
+    IntegralDynamic(Slot<T, IntegralDynamicFeedbackOf<T>>),
+    IntegralQuasiStatic(Slot<T, IntegralQuasiStaticFeedbackOf<T>>),
 }
 
 /// Why an evaluation failed: a law's error or an ABI-level status.
@@ -110,23 +129,27 @@ impl Failure {
     }
 }
 
-/// What lives in an `AerobatController`.
+/// What lives in an `AerobatController` (`Inner<f64>`) or an `AerobatControllerF32`
+/// (`Inner<f32>`).
 #[repr(C)]
-pub(crate) struct Inner {
-    /// [`CREATED_TAG`]; first, so it can be read before the rest.
+pub(crate) struct Inner<T: Real> {
+    /// [`AbiScalar::CREATED_TAG`]; first, so it can be read before the rest.
     pub(crate) tag: u64,
-    law: Law,
+    law: Law<T>,
     /// The rate-loop setpoint ω_cmd, body coordinates, rad/s.
-    omega_command_body: Vector3<f64>,
+    omega_command_body: Vector3<T>,
     /// The ω̇ of the last evaluation (held until the next advance).
-    omega_dot_pending: Option<Vector3<f64>>,
+    omega_dot_pending: Option<Vector3<T>>,
 }
 
-const _: () = assert!(core::mem::size_of::<Inner>() <= AEROBAT_CONTROLLER_SIZE);
-const _: () = assert!(core::mem::align_of::<Inner>() <= AEROBAT_CONTROLLER_ALIGN);
+const _: () = assert!(core::mem::size_of::<Inner<f64>>() <= AEROBAT_CONTROLLER_SIZE);
+const _: () = assert!(core::mem::align_of::<Inner<f64>>() <= AEROBAT_CONTROLLER_ALIGN);
 const _: () = assert!(core::mem::align_of::<AerobatController>() == AEROBAT_CONTROLLER_ALIGN);
+const _: () = assert!(core::mem::size_of::<Inner<f32>>() <= AEROBAT_CONTROLLER_F32_SIZE);
+const _: () = assert!(core::mem::align_of::<Inner<f32>>() <= AEROBAT_CONTROLLER_ALIGN);
+const _: () = assert!(core::mem::align_of::<AerobatControllerF32>() == AEROBAT_CONTROLLER_ALIGN);
 
-impl Inner {
+impl<T: AbiScalar> Inner<T> {
     /// Builds the controller a configuration describes.
     pub(crate) fn from_config(config: &AerobatConfig) -> Result<Self, AerobatStatus> {
         let params = RigidBodyParams::new(config.mass, matrix3(&config.inertia_body))
@@ -169,12 +192,12 @@ impl Inner {
                     let gains = DynamicGains::from_poles(position, twist)
                         .map_err(|_| AEROBAT_STATUS_INVALID_POLES)?;
                     Law::Dynamic(Slot::new(
-                        DynamicFeedback::new(params, gains).with_thresholds(thresholds),
+                        DynamicFeedbackOf::new(params, gains).with_thresholds(thresholds),
                     ))
                 } else {
                     let gains = IntegralDynamicGains::from_poles(position, twist)
                         .map_err(|_| AEROBAT_STATUS_INVALID_POLES)?;
-                    let mut law = IntegralDynamicFeedback::new(params, gains)
+                    let mut law = IntegralDynamicFeedbackOf::new(params, gains)
                         .with_thresholds(thresholds)
                         .with_anti_windup(anti_windup(&config.anti_windup)?);
                     if let Some(e) = estimator {
@@ -192,12 +215,12 @@ impl Inner {
                     let gains = QuasiStaticGains::from_poles(along, position, twist)
                         .map_err(|_| AEROBAT_STATUS_INVALID_POLES)?;
                     Law::QuasiStatic(Slot::new(
-                        QuasiStaticFeedback::new(params, gains).with_thresholds(thresholds),
+                        QuasiStaticFeedbackOf::new(params, gains).with_thresholds(thresholds),
                     ))
                 } else {
                     let gains = IntegralQuasiStaticGains::from_poles(along, position, twist)
                         .map_err(|_| AEROBAT_STATUS_INVALID_POLES)?;
-                    let mut law = IntegralQuasiStaticFeedback::new(params, gains)
+                    let mut law = IntegralQuasiStaticFeedbackOf::new(params, gains)
                         .with_thresholds(thresholds)
                         .with_anti_windup(anti_windup(&config.anti_windup)?);
                     if let Some(e) = estimator {
@@ -209,7 +232,7 @@ impl Inner {
             _ => return Err(AEROBAT_STATUS_INVALID_LAW),
         };
         Ok(Self {
-            tag: CREATED_TAG,
+            tag: T::CREATED_TAG,
             law,
             omega_command_body: Vector3::zeros(),
             omega_dot_pending: None,
@@ -217,7 +240,7 @@ impl Inner {
     }
 
     /// The law's own model.
-    fn params(&self) -> &RigidBodyParams {
+    fn params(&self) -> &RigidBodyParamsOf<T> {
         match &self.law {
             Law::Dynamic(s) => s.law.params(),
             Law::QuasiStatic(s) => s.law.params(),
@@ -227,7 +250,7 @@ impl Inner {
     }
 
     /// The law's initial state at `x`, `r`; the rate setpoint starts at the measured ω.
-    pub(crate) fn reset(&mut self, x: &RigidBodyState, r: &aerobat_core::ReferenceSample) {
+    pub(crate) fn reset(&mut self, x: &RigidBodyStateOf<T>, r: &ReferenceSampleOf<T>) {
         match &mut self.law {
             Law::Dynamic(s) => s.reset(x, r),
             Law::QuasiStatic(s) => s.reset(x, r),
@@ -241,9 +264,9 @@ impl Inner {
     /// One evaluation; its output is held for [`Inner::advance`].
     pub(crate) fn evaluate(
         &mut self,
-        x: &RigidBodyState,
-        r: &aerobat_core::ReferenceSample,
-    ) -> Result<(Wrench, Diagnostics), Failure> {
+        x: &RigidBodyStateOf<T>,
+        r: &ReferenceSampleOf<T>,
+    ) -> Result<(WrenchOf<T>, DiagnosticsOf<T>), Failure> {
         self.omega_dot_pending = None;
         let result = match &mut self.law {
             Law::Dynamic(s) => s.evaluate(x, r),
@@ -257,18 +280,19 @@ impl Inner {
     /// One evaluation as a rate-loop command.
     pub(crate) fn evaluate_rates(
         &mut self,
-        x: &RigidBodyState,
-        r: &aerobat_core::ReferenceSample,
-    ) -> Result<(RateCommand, Diagnostics), Failure> {
+        x: &RigidBodyStateOf<T>,
+        r: &ReferenceSampleOf<T>,
+    ) -> Result<(RateCommandOf<T>, DiagnosticsOf<T>), Failure> {
         let (wrench, diagnostics) = self.evaluate(x, r)?;
-        let command = RateCommand::from_wrench(self.params(), x, &wrench, &self.omega_command_body);
+        let command =
+            RateCommandOf::from_wrench(self.params(), x, &wrench, &self.omega_command_body);
         self.omega_dot_pending = Some(command.omega_dot_body);
         Ok((command, diagnostics))
     }
 
     /// Advances the law's state (and the rate setpoint) over the hold interval `h`.
-    pub(crate) fn advance(&mut self, h: f64) -> AerobatStatus {
-        if !(h.is_finite() && h > 0.0) {
+    pub(crate) fn advance(&mut self, h: T) -> AerobatStatus {
+        if !(h.is_finite() && h > T::zero()) {
             return AEROBAT_STATUS_INVALID_PERIOD;
         }
         let status = match &mut self.law {

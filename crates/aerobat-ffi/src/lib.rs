@@ -12,6 +12,10 @@
 //! creation tag, finiteness, rotations), indices are checked, nothing unwraps; the `no_std`
 //! build (`nostd-check`) proves with a panic handler that references an undefined symbol that
 //! no panic is reachable from evaluation.
+//!
+//! Every per-period function has a single-precision twin with the suffix `_f32`
+//! (`AerobatControllerF32`, `AerobatStateF32`, …): the same law computing in `float`, for an
+//! FPU without double (a Cortex-M4F); the configuration stays `AerobatConfig` in double.
 
 #![cfg_attr(not(feature = "std"), no_std)]
 // The C ABI dereferences the caller's pointers: every `unsafe` block says why it holds.
@@ -22,10 +26,10 @@ mod types;
 
 pub use types::*;
 
-use aerobat_core::{Diagnostics, ReferenceOrder, ReferenceSample, RigidBodyState};
+use aerobat_core::{DiagnosticsOf, ReferenceOrder, ReferenceSampleOf, RigidBodyStateOf};
 use nalgebra::{Matrix3, Matrix4, Rotation3, Vector3, Vector4};
 
-use controller::{CREATED_TAG, Failure, Inner, matrix3};
+use controller::{AbiScalar, Failure, Inner, matrix3};
 
 /// With the `no_std` build a panic has nowhere to go: halt (a flight controller's watchdog
 /// takes over). With `panic-unreachable`, the handler calls a symbol that nothing defines, so
@@ -47,26 +51,40 @@ fn panic(_info: &core::panic::PanicInfo<'_>) -> ! {
     loop {}
 }
 
-/// Largest |RᵀR − I| entry accepted as a rotation.
-const ROTATION_TOLERANCE: f64 = 1e-6;
+/// Caller memory for a controller of one scalar: `AerobatController` (`double`) or
+/// `AerobatControllerF32` (`float`).
+trait ControllerMemory {
+    /// The scalar of the controller it holds.
+    type T: AbiScalar;
+}
 
-/// The controller in `c`, if `c` is non-NULL and holds one.
+impl ControllerMemory for AerobatController {
+    type T = f64;
+}
+
+impl ControllerMemory for AerobatControllerF32 {
+    type T = f32;
+}
+
+/// The controller in `c`, if `c` is non-NULL and holds one of its scalar.
 ///
 /// # Safety
-/// `c` is NULL or points to an `AerobatController` that is not accessed elsewhere meanwhile.
-unsafe fn inner_mut<'a>(c: *mut AerobatController) -> Result<&'a mut Inner, AerobatStatus> {
+/// `c` is NULL or points to controller memory that is not accessed elsewhere meanwhile.
+unsafe fn inner_mut<'a, M: ControllerMemory>(
+    c: *mut M,
+) -> Result<&'a mut Inner<M::T>, AerobatStatus> {
     if c.is_null() {
         return Err(AEROBAT_STATUS_NULL_POINTER);
     }
-    let inner = c.cast::<Inner>();
+    let inner = c.cast::<Inner<M::T>>();
     // SAFETY: `c` is valid and 8-aligned (its type), and `tag` is the first field of the
     // `repr(C)` `Inner` (offset 0), so reading it reads the first 8 bytes of the storage.
     let tag = unsafe { core::ptr::addr_of!((*inner).tag).read() };
-    if tag != CREATED_TAG {
+    if tag != M::T::CREATED_TAG {
         return Err(AEROBAT_STATUS_NOT_CREATED);
     }
-    // SAFETY: the tag is written only by `aerobat_controller_create`, together with a valid
-    // `Inner` (the storage is large and aligned enough: checked at compile time).
+    // SAFETY: the tag is written only by the create function of this scalar, together with a
+    // valid `Inner` (the storage is large and aligned enough: checked at compile time).
     Ok(unsafe { &mut *inner })
 }
 
@@ -79,73 +97,118 @@ unsafe fn read<'a, T>(p: *const T) -> Result<&'a T, AerobatStatus> {
     unsafe { p.as_ref() }.ok_or(AEROBAT_STATUS_NULL_POINTER)
 }
 
-/// `m` as a rotation, if it is one within [`ROTATION_TOLERANCE`].
-fn rotation(m: &[f64; 9]) -> Result<Rotation3<f64>, AerobatStatus> {
-    let m = matrix3(m);
-    if !m.iter().all(|v| v.is_finite()) {
-        return Err(AEROBAT_STATUS_NON_FINITE);
-    }
-    let defect = (m.transpose() * m - Matrix3::identity()).amax();
-    if !(defect <= ROTATION_TOLERANCE) || !(m.determinant() > 0.0) {
-        return Err(AEROBAT_STATUS_INVALID_ROTATION);
-    }
-    Ok(Rotation3::from_matrix_unchecked(m))
+/// A row-major `T[9]` as a matrix.
+fn matrix<T: AbiScalar>(m: &[T; 9]) -> Matrix3<T> {
+    Matrix3::new(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8])
 }
 
-fn vector(v: &[f64; 3]) -> Vector3<f64> {
+/// `m` as a rotation, if it is one within the scalar's [`AbiScalar::ROTATION_TOLERANCE`] (the
+/// test in `f64`: exact for both scalars).
+fn rotation<T: AbiScalar>(m: &[T; 9]) -> Result<Rotation3<T>, AerobatStatus> {
+    let wide = matrix3(&m.map(T::to_f64));
+    if !wide.iter().all(|v| v.is_finite()) {
+        return Err(AEROBAT_STATUS_NON_FINITE);
+    }
+    let defect = (wide.transpose() * wide - Matrix3::identity()).amax();
+    if !(defect <= T::ROTATION_TOLERANCE) || !(wide.determinant() > 0.0) {
+        return Err(AEROBAT_STATUS_INVALID_ROTATION);
+    }
+    Ok(Rotation3::from_matrix_unchecked(matrix(m)))
+}
+
+fn vector<T: AbiScalar>(v: &[T; 3]) -> Vector3<T> {
     Vector3::new(v[0], v[1], v[2])
 }
 
-fn state(x: &AerobatState) -> Result<RigidBodyState, AerobatStatus> {
-    Ok(RigidBodyState::new(
-        vector(&x.position_world),
-        vector(&x.velocity_world),
-        rotation(&x.world_from_body)?,
-        vector(&x.omega_body),
-    ))
+/// A C measured state of one scalar.
+trait StateInput {
+    type T: AbiScalar;
+    fn to_state(&self) -> Result<RigidBodyStateOf<Self::T>, AerobatStatus>;
 }
 
-fn reference(r: &AerobatReference) -> Result<ReferenceSample, AerobatStatus> {
-    let order = match r.order {
-        AEROBAT_ORDER_SNAP => ReferenceOrder::Snap,
-        AEROBAT_ORDER_FULL => ReferenceOrder::Full,
-        _ => return Err(AEROBAT_STATUS_REFERENCE_ORDER),
+/// A C reference sample of one scalar.
+trait ReferenceInput {
+    type T: AbiScalar;
+    fn to_reference(&self) -> Result<ReferenceSampleOf<Self::T>, AerobatStatus>;
+}
+
+/// A C diagnostics struct of one scalar.
+trait DiagnosticsOutput {
+    type T: AbiScalar;
+    fn of(d: &DiagnosticsOf<Self::T>) -> Self;
+    /// NaN everywhere but the singular margin.
+    fn failed(margin: f64) -> Self;
+}
+
+macro_rules! abi_structs {
+    ($t:ty, $state:ty, $reference:ty, $diagnostics:ty) => {
+        impl StateInput for $state {
+            type T = $t;
+            fn to_state(&self) -> Result<RigidBodyStateOf<$t>, AerobatStatus> {
+                Ok(RigidBodyStateOf::new(
+                    vector(&self.position_world),
+                    vector(&self.velocity_world),
+                    rotation(&self.world_from_body)?,
+                    vector(&self.omega_body),
+                ))
+            }
+        }
+
+        impl ReferenceInput for $reference {
+            type T = $t;
+            fn to_reference(&self) -> Result<ReferenceSampleOf<$t>, AerobatStatus> {
+                let order = match self.order {
+                    AEROBAT_ORDER_SNAP => ReferenceOrder::Snap,
+                    AEROBAT_ORDER_FULL => ReferenceOrder::Full,
+                    _ => return Err(AEROBAT_STATUS_REFERENCE_ORDER),
+                };
+                Ok(ReferenceSampleOf {
+                    t: self.t,
+                    position_derivatives: self.position_derivatives.map(|v| vector(&v)),
+                    world_from_reference: rotation(&self.world_from_reference)?,
+                    omega_derivatives: self.omega_derivatives.map(|v| vector(&v)),
+                    specific_thrust: self.specific_thrust,
+                    gravity_world: vector(&self.gravity_world),
+                    order,
+                })
+            }
+        }
+
+        impl DiagnosticsOutput for $diagnostics {
+            type T = $t;
+            fn of(d: &DiagnosticsOf<$t>) -> Self {
+                Self {
+                    tilt_angle: d.tilt_angle,
+                    twist_angle: d.twist_angle,
+                    thrust_axis_alignment: d.thrust_axis_alignment,
+                    free_fall_margin: d.free_fall_margin,
+                    singularity_margin: d.singularity_margin,
+                    position_error_reference: d.position_error_reference.into(),
+                    error_margin: <$t>::NAN,
+                }
+            }
+            fn failed(margin: f64) -> Self {
+                Self {
+                    tilt_angle: <$t>::NAN,
+                    twist_angle: <$t>::NAN,
+                    thrust_axis_alignment: <$t>::NAN,
+                    free_fall_margin: <$t>::NAN,
+                    singularity_margin: <$t>::NAN,
+                    position_error_reference: [<$t>::NAN; 3],
+                    error_margin: <$t as aerobat_core::Real>::from_f64(margin),
+                }
+            }
+        }
     };
-    Ok(ReferenceSample {
-        t: r.t,
-        position_derivatives: r.position_derivatives.map(|v| vector(&v)),
-        world_from_reference: rotation(&r.world_from_reference)?,
-        omega_derivatives: r.omega_derivatives.map(|v| vector(&v)),
-        specific_thrust: r.specific_thrust,
-        gravity_world: vector(&r.gravity_world),
-        order,
-    })
 }
 
-fn diagnostics_of(d: &Diagnostics) -> AerobatDiagnostics {
-    AerobatDiagnostics {
-        tilt_angle: d.tilt_angle,
-        twist_angle: d.twist_angle,
-        thrust_axis_alignment: d.thrust_axis_alignment,
-        free_fall_margin: d.free_fall_margin,
-        singularity_margin: d.singularity_margin,
-        position_error_reference: d.position_error_reference.into(),
-        error_margin: f64::NAN,
-    }
-}
-
-/// Diagnostics of a failed evaluation: NaN everywhere but the singular margin.
-fn failed_diagnostics(margin: f64) -> AerobatDiagnostics {
-    AerobatDiagnostics {
-        tilt_angle: f64::NAN,
-        twist_angle: f64::NAN,
-        thrust_axis_alignment: f64::NAN,
-        free_fall_margin: f64::NAN,
-        singularity_margin: f64::NAN,
-        position_error_reference: [f64::NAN; 3],
-        error_margin: margin,
-    }
-}
+abi_structs!(f64, AerobatState, AerobatReference, AerobatDiagnostics);
+abi_structs!(
+    f32,
+    AerobatStateF32,
+    AerobatReferenceF32,
+    AerobatDiagnosticsF32
+);
 
 /// Writes `value` to `p` unless `p` is NULL.
 ///
@@ -158,34 +221,49 @@ unsafe fn write_optional<T>(p: *mut T, value: T) {
     }
 }
 
+/// The law-side value an evaluation returns, with its diagnostics.
+type Evaluated<V, T> = Result<(V, DiagnosticsOf<T>), Failure>;
+
 /// The shared body of the evaluate functions: checks the pointers and inputs, evaluates, and
 /// reports the diagnostics (or the failure's margin) to `diagnostics` if non-NULL.
 ///
 /// # Safety
 /// As for `aerobat_controller_evaluate`.
-unsafe fn evaluate_with<T>(
-    controller: *mut AerobatController,
-    x: *const AerobatState,
-    r: *const AerobatReference,
-    diagnostics: *mut AerobatDiagnostics,
+unsafe fn evaluate_with<M, X, R, D, V>(
+    controller: *mut M,
+    x: *const X,
+    r: *const R,
+    diagnostics: *mut D,
     eval: impl FnOnce(
-        &mut Inner,
-        &RigidBodyState,
-        &ReferenceSample,
-    ) -> Result<(T, Diagnostics), Failure>,
-    write: impl FnOnce(T) -> Result<(), AerobatStatus>,
-) -> AerobatStatus {
+        &mut Inner<M::T>,
+        &RigidBodyStateOf<M::T>,
+        &ReferenceSampleOf<M::T>,
+    ) -> Evaluated<V, M::T>,
+    write: impl FnOnce(V) -> Result<(), AerobatStatus>,
+) -> AerobatStatus
+where
+    M: ControllerMemory,
+    X: StateInput<T = M::T>,
+    R: ReferenceInput<T = M::T>,
+    D: DiagnosticsOutput<T = M::T>,
+{
     // SAFETY: forwarded from the caller.
     let result = (|| unsafe {
         let inner = inner_mut(controller).map_err(Failure::Status)?;
-        let x = state(read(x).map_err(Failure::Status)?).map_err(Failure::Status)?;
-        let r = reference(read(r).map_err(Failure::Status)?).map_err(Failure::Status)?;
+        let x = read(x)
+            .map_err(Failure::Status)?
+            .to_state()
+            .map_err(Failure::Status)?;
+        let r = read(r)
+            .map_err(Failure::Status)?
+            .to_reference()
+            .map_err(Failure::Status)?;
         eval(inner, &x, &r)
     })();
     match result {
         Ok((value, d)) => {
             // SAFETY: forwarded from the caller.
-            unsafe { write_optional(diagnostics, diagnostics_of(&d)) };
+            unsafe { write_optional(diagnostics, D::of(&d)) };
             match write(value) {
                 Ok(()) => AEROBAT_STATUS_OK,
                 Err(status) => status,
@@ -194,9 +272,88 @@ unsafe fn evaluate_with<T>(
         Err(failure) => {
             let (status, margin) = failure.status();
             // SAFETY: forwarded from the caller.
-            unsafe { write_optional(diagnostics, failed_diagnostics(margin)) };
+            unsafe { write_optional(diagnostics, D::failed(margin)) };
             status
         }
+    }
+}
+
+/// Builds a controller of `M`'s scalar from `config` into `controller`.
+///
+/// # Safety
+/// As `aerobat_controller_create`.
+unsafe fn create<M: ControllerMemory>(
+    controller: *mut M,
+    config: *const AerobatConfig,
+) -> AerobatStatus {
+    if controller.is_null() {
+        return AEROBAT_STATUS_NULL_POINTER;
+    }
+    // SAFETY: the caller's promise.
+    let config = match unsafe { read(config) } {
+        Ok(c) => c,
+        Err(s) => return s,
+    };
+    match Inner::<M::T>::from_config(config) {
+        Ok(inner) => {
+            // SAFETY: `controller` is valid for writes of an `M`, which is large and aligned
+            // enough for an `Inner<M::T>` (checked at compile time).
+            unsafe { controller.cast::<Inner<M::T>>().write(inner) };
+            AEROBAT_STATUS_OK
+        }
+        Err(status) => status,
+    }
+}
+
+/// Resets the controller in `controller` at `x`, `r`.
+///
+/// # Safety
+/// As `aerobat_controller_reset`.
+unsafe fn reset<M, X, R>(controller: *mut M, x: *const X, r: *const R) -> AerobatStatus
+where
+    M: ControllerMemory,
+    X: StateInput<T = M::T>,
+    R: ReferenceInput<T = M::T>,
+{
+    // SAFETY: the caller's promise.
+    let result = (|| unsafe {
+        let inner = inner_mut(controller)?;
+        let x = read(x)?.to_state()?;
+        let r = read(r)?.to_reference()?;
+        inner.reset(&x, &r);
+        Ok(())
+    })();
+    match result {
+        Ok(()) => AEROBAT_STATUS_OK,
+        Err(s) => s,
+    }
+}
+
+/// The rotor forces of a wrench through a row-major 4 × 4 `rotor_from_wrench`.
+fn forces_through<T: AbiScalar>(
+    rotor_from_wrench: &[T; 16],
+    thrust: T,
+    torque: &Vector3<T>,
+) -> Vector4<T> {
+    Matrix4::from_row_slice(rotor_from_wrench) * Vector4::new(thrust, torque.x, torque.y, torque.z)
+}
+
+/// Factors `a` (row-major) into its row-major inverse, or the status and the margin.
+fn factor_allocation(a: &Matrix4<f64>) -> (Result<[f64; 16], AerobatStatus>, f64) {
+    let row_norms: f64 = a.row_iter().map(|r| r.norm()).product();
+    let m = a.determinant().abs() / row_norms;
+    let margin = if m.is_finite() { m } else { 0.0 };
+    if !(m > 1e-12) {
+        return (Err(AEROBAT_STATUS_SINGULAR_ALLOCATION), margin);
+    }
+    match a.try_inverse() {
+        Some(inverse) if inverse.iter().all(|v| v.is_finite()) => {
+            let mut out = [0.0; 16];
+            // The column-major storage of the transpose is the row-major inverse.
+            out.copy_from_slice(inverse.transpose().as_slice());
+            (Ok(out), margin)
+        }
+        _ => (Err(AEROBAT_STATUS_SINGULAR_ALLOCATION), margin),
     }
 }
 
@@ -263,23 +420,8 @@ pub unsafe extern "C" fn aerobat_controller_create(
     controller: *mut AerobatController,
     config: *const AerobatConfig,
 ) -> AerobatStatus {
-    if controller.is_null() {
-        return AEROBAT_STATUS_NULL_POINTER;
-    }
-    // SAFETY: the caller's promise.
-    let config = match unsafe { read(config) } {
-        Ok(c) => c,
-        Err(s) => return s,
-    };
-    match Inner::from_config(config) {
-        Ok(inner) => {
-            // SAFETY: `controller` is valid for writes of an `AerobatController`, which is
-            // large and aligned enough for an `Inner` (checked at compile time).
-            unsafe { controller.cast::<Inner>().write(inner) };
-            AEROBAT_STATUS_OK
-        }
-        Err(status) => status,
-    }
+    // SAFETY: forwarded from the caller.
+    unsafe { create(controller, config) }
 }
 
 /// Starts the controller at the measured state and the reference sample of the start time:
@@ -295,18 +437,8 @@ pub unsafe extern "C" fn aerobat_controller_reset(
     x: *const AerobatState,
     r: *const AerobatReference,
 ) -> AerobatStatus {
-    // SAFETY: the caller's promise.
-    let result = (|| unsafe {
-        let inner = inner_mut(controller)?;
-        let x = state(read(x)?)?;
-        let r = reference(read(r)?)?;
-        inner.reset(&x, &r);
-        Ok(())
-    })();
-    match result {
-        Ok(()) => AEROBAT_STATUS_OK,
-        Err(s) => s,
-    }
+    // SAFETY: forwarded from the caller.
+    unsafe { reset(controller, x, r) }
 }
 
 /// Evaluates the law at the measured state `x` and the reference sample `r` (taken at the
@@ -373,7 +505,6 @@ pub unsafe extern "C" fn aerobat_controller_evaluate_rotors(
         Ok(a) => a,
         Err(s) => return s,
     };
-    let rotor_from_wrench = Matrix4::from_row_slice(&allocation.rotor_from_wrench);
     // SAFETY: forwarded from the caller.
     unsafe {
         evaluate_with(
@@ -383,8 +514,7 @@ pub unsafe extern "C" fn aerobat_controller_evaluate_rotors(
             diagnostics,
             |inner, x, r| inner.evaluate(x, r),
             |w| {
-                let t = &w.torque_body;
-                let f = rotor_from_wrench * Vector4::new(w.thrust, t.x, t.y, t.z);
+                let f = forces_through(&allocation.rotor_from_wrench, w.thrust, &w.torque_body);
                 // SAFETY: the caller provides 4 doubles at `rotor_forces` (non-NULL: checked).
                 core::slice::from_raw_parts_mut(rotor_forces, 4).copy_from_slice(f.as_slice());
                 Ok(())
@@ -475,21 +605,212 @@ pub unsafe extern "C" fn aerobat_allocation_create(
         ),
         _ => return AEROBAT_STATUS_NULL_POINTER,
     };
-    let row_norms: f64 = a.row_iter().map(|r| r.norm()).product();
-    let m = a.determinant().abs() / row_norms;
+    let (inverse, m) = factor_allocation(&a);
     // SAFETY: the caller's promise.
-    unsafe { write_optional(margin, if m.is_finite() { m } else { 0.0 }) };
-    if !(m > 1e-12) {
-        return AEROBAT_STATUS_SINGULAR_ALLOCATION;
-    }
-    match a.try_inverse() {
-        Some(inverse) if inverse.iter().all(|v| v.is_finite()) => {
-            // The column-major storage of the transpose is the row-major inverse.
-            out.rotor_from_wrench
-                .copy_from_slice(inverse.transpose().as_slice());
+    unsafe { write_optional(margin, m) };
+    match inverse {
+        Ok(inverse) => {
+            out.rotor_from_wrench = inverse;
             AEROBAT_STATUS_OK
         }
-        _ => AEROBAT_STATUS_SINGULAR_ALLOCATION,
+        Err(status) => status,
+    }
+}
+
+/// As `aerobat_controller_create`, for a single-precision controller: the law is designed in
+/// double from `config` (gains, thresholds, model) and rounded to float once; every evaluation
+/// and advance afterwards computes in float.
+///
+/// # Safety
+/// `controller` is NULL or valid for writes; `config` is NULL or valid for reads.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aerobat_controller_create_f32(
+    controller: *mut AerobatControllerF32,
+    config: *const AerobatConfig,
+) -> AerobatStatus {
+    // SAFETY: forwarded from the caller.
+    unsafe { create(controller, config) }
+}
+
+/// As `aerobat_controller_reset`, in float.
+///
+/// # Safety
+/// `controller` is NULL or points to an `AerobatControllerF32`; `x` and `r` are NULL or valid
+/// for reads.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aerobat_controller_reset_f32(
+    controller: *mut AerobatControllerF32,
+    x: *const AerobatStateF32,
+    r: *const AerobatReferenceF32,
+) -> AerobatStatus {
+    // SAFETY: forwarded from the caller.
+    unsafe { reset(controller, x, r) }
+}
+
+/// As `aerobat_controller_evaluate`, in float.
+///
+/// # Safety
+/// `controller` is NULL or points to an `AerobatControllerF32`; `x`, `r` are NULL or valid for
+/// reads; `wrench`, `diagnostics` are NULL or valid for writes.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aerobat_controller_evaluate_f32(
+    controller: *mut AerobatControllerF32,
+    x: *const AerobatStateF32,
+    r: *const AerobatReferenceF32,
+    wrench: *mut AerobatWrenchF32,
+    diagnostics: *mut AerobatDiagnosticsF32,
+) -> AerobatStatus {
+    if wrench.is_null() {
+        return AEROBAT_STATUS_NULL_POINTER;
+    }
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        evaluate_with(
+            controller,
+            x,
+            r,
+            diagnostics,
+            |inner, x, r| inner.evaluate(x, r),
+            |w| {
+                write_optional(
+                    wrench,
+                    AerobatWrenchF32 {
+                        thrust: w.thrust,
+                        torque_body: w.torque_body.into(),
+                    },
+                );
+                Ok(())
+            },
+        )
+    }
+}
+
+/// As `aerobat_controller_evaluate_rotors`, in float, through an allocation made by
+/// `aerobat_allocation_create_f32`.
+///
+/// # Safety
+/// As `aerobat_controller_evaluate_f32`; `allocation` is NULL or valid for reads;
+/// `rotor_forces` is NULL or valid for writes of 4 floats.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aerobat_controller_evaluate_rotors_f32(
+    controller: *mut AerobatControllerF32,
+    x: *const AerobatStateF32,
+    r: *const AerobatReferenceF32,
+    allocation: *const AerobatAllocationF32,
+    rotor_forces: *mut f32,
+    diagnostics: *mut AerobatDiagnosticsF32,
+) -> AerobatStatus {
+    if rotor_forces.is_null() {
+        return AEROBAT_STATUS_NULL_POINTER;
+    }
+    // SAFETY: the caller's promise.
+    let allocation = match unsafe { read(allocation) } {
+        Ok(a) => a,
+        Err(s) => return s,
+    };
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        evaluate_with(
+            controller,
+            x,
+            r,
+            diagnostics,
+            |inner, x, r| inner.evaluate(x, r),
+            |w| {
+                let f = forces_through(&allocation.rotor_from_wrench, w.thrust, &w.torque_body);
+                // SAFETY: the caller provides 4 floats at `rotor_forces` (non-NULL: checked).
+                core::slice::from_raw_parts_mut(rotor_forces, 4).copy_from_slice(f.as_slice());
+                Ok(())
+            },
+        )
+    }
+}
+
+/// As `aerobat_controller_evaluate_rates`, in float.
+///
+/// # Safety
+/// As `aerobat_controller_evaluate_f32`; `command` is NULL or valid for writes.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aerobat_controller_evaluate_rates_f32(
+    controller: *mut AerobatControllerF32,
+    x: *const AerobatStateF32,
+    r: *const AerobatReferenceF32,
+    command: *mut AerobatRateCommandF32,
+    diagnostics: *mut AerobatDiagnosticsF32,
+) -> AerobatStatus {
+    if command.is_null() {
+        return AEROBAT_STATUS_NULL_POINTER;
+    }
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        evaluate_with(
+            controller,
+            x,
+            r,
+            diagnostics,
+            |inner, x, r| inner.evaluate_rates(x, r),
+            |c| {
+                write_optional(
+                    command,
+                    AerobatRateCommandF32 {
+                        thrust: c.thrust,
+                        omega_body: c.omega_body.into(),
+                        omega_dot_body: c.omega_dot_body.into(),
+                    },
+                );
+                Ok(())
+            },
+        )
+    }
+}
+
+/// As `aerobat_controller_advance`, in float.
+///
+/// # Safety
+/// `controller` is NULL or points to an `AerobatControllerF32`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aerobat_controller_advance_f32(
+    controller: *mut AerobatControllerF32,
+    period: f32,
+) -> AerobatStatus {
+    // SAFETY: the caller's promise.
+    match unsafe { inner_mut(controller) } {
+        Ok(inner) => inner.advance(period),
+        Err(s) => s,
+    }
+}
+
+/// As `aerobat_allocation_create` for the float controller: `wrench_from_rotor` (row-major
+/// 4 × 4 floats) is factored in double and its inverse rounded to float.
+///
+/// # Safety
+/// `wrench_from_rotor` is NULL or valid for reads of 16 floats; `allocation` and `margin` are
+/// NULL or valid for writes.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aerobat_allocation_create_f32(
+    wrench_from_rotor: *const f32,
+    allocation: *mut AerobatAllocationF32,
+    margin: *mut f32,
+) -> AerobatStatus {
+    // SAFETY: the caller's promise.
+    let (a, out) = match unsafe { (wrench_from_rotor.is_null(), allocation.as_mut()) } {
+        // SAFETY: the caller provides 16 floats at `wrench_from_rotor` (non-NULL).
+        (false, Some(out)) => (
+            Matrix4::from_row_slice(unsafe { core::slice::from_raw_parts(wrench_from_rotor, 16) })
+                .map(f64::from),
+            out,
+        ),
+        _ => return AEROBAT_STATUS_NULL_POINTER,
+    };
+    let (inverse, m) = factor_allocation(&a);
+    // SAFETY: the caller's promise.
+    unsafe { write_optional(margin, m as f32) };
+    match inverse {
+        Ok(inverse) => {
+            out.rotor_from_wrench = inverse.map(|v| v as f32);
+            AEROBAT_STATUS_OK
+        }
+        Err(status) => status,
     }
 }
 

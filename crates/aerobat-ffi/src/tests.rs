@@ -8,7 +8,11 @@ use aerobat_control::{
     IntegralDynamicGains, IntegralQuasiStaticFeedback, IntegralQuasiStaticGains, Pole,
     QuasiStaticFeedback, QuasiStaticGains,
 };
-use aerobat_core::{Controller, RigidBodyParams};
+use aerobat_control::{
+    DynamicFeedbackOf, IntegralDynamicFeedbackOf, IntegralQuasiStaticFeedbackOf,
+    QuasiStaticFeedbackOf,
+};
+use aerobat_core::{Controller, ReferenceSample, RigidBodyParams, RigidBodyState};
 use approx::assert_relative_eq;
 
 fn config(law: u32) -> AerobatConfig {
@@ -176,6 +180,176 @@ fn check_bit_for_bit<C: Controller>(law: &C, c: &AerobatConfig) {
 
 fn params() -> RigidBodyParams {
     RigidBodyParams::diagonal(0.8, [5e-3, 5e-3, 9e-3]).expect("valid")
+}
+
+fn c_state_f32(x: &RigidBodyState) -> AerobatStateF32 {
+    let c = c_state(x);
+    AerobatStateF32 {
+        position_world: c.position_world.map(|v| v as f32),
+        velocity_world: c.velocity_world.map(|v| v as f32),
+        world_from_body: c.world_from_body.map(|v| v as f32),
+        omega_body: c.omega_body.map(|v| v as f32),
+    }
+}
+
+fn c_reference_f32(r: &ReferenceSample) -> AerobatReferenceF32 {
+    let c = c_reference(r);
+    AerobatReferenceF32 {
+        t: c.t as f32,
+        position_derivatives: c.position_derivatives.map(|v| v.map(|v| v as f32)),
+        world_from_reference: c.world_from_reference.map(|v| v as f32),
+        omega_derivatives: c.omega_derivatives.map(|v| v.map(|v| v as f32)),
+        specific_thrust: c.specific_thrust.map(|v| v as f32),
+        gravity_world: c.gravity_world.map(|v| v as f32),
+        order: c.order,
+    }
+}
+
+/// As [`check_bit_for_bit`], for the float controller against the Rust law in `f32` (its
+/// inputs rounded to `f32` as a C caller rounds them).
+fn check_bit_for_bit_f32<C: Controller<f32>>(law: &C, c: &AerobatConfig) {
+    let mut controller = Box::new(AerobatControllerF32 {
+        storage: [0; AEROBAT_CONTROLLER_F32_WORDS],
+    });
+    // SAFETY: valid pointers.
+    assert_eq!(
+        unsafe { aerobat_controller_create_f32(&mut *controller, c) },
+        AEROBAT_STATUS_OK
+    );
+    let h = 0.002_f32;
+    let r0 = reference_at(0.0);
+    let x0 = state_at(0.0, &r0);
+    let mut z = law.initial_state(0.0, &x0.cast(), &r0.cast());
+    // SAFETY: valid pointers.
+    let status = unsafe {
+        aerobat_controller_reset_f32(&mut *controller, &c_state_f32(&x0), &c_reference_f32(&r0))
+    };
+    assert_eq!(status, AEROBAT_STATUS_OK);
+    for k in 0..50 {
+        let t = f64::from(k) * 0.002;
+        let r = reference_at(t);
+        let x = state_at(t, &r);
+        let (cx, cr) = (c_state_f32(&x), c_reference_f32(&r));
+        let rust = law
+            .evaluate(t as f32, &x.cast(), &z, &r.cast())
+            .expect("the test states are regular");
+        let mut wrench = AerobatWrenchF32::default();
+        let mut d = AerobatDiagnosticsF32::default();
+        // SAFETY: valid pointers.
+        let status = unsafe {
+            aerobat_controller_evaluate_f32(&mut *controller, &cx, &cr, &mut wrench, &mut d)
+        };
+        assert_eq!(status, AEROBAT_STATUS_OK, "step {k}");
+        assert_eq!(
+            wrench.thrust.to_bits(),
+            rust.wrench.thrust.to_bits(),
+            "step {k}"
+        );
+        for i in 0..3 {
+            assert_eq!(
+                wrench.torque_body[i].to_bits(),
+                rust.wrench.torque_body[i].to_bits()
+            );
+        }
+        assert!(d.error_margin.is_nan());
+        z = law.advance_held(&z, &rust, h);
+        // SAFETY: a created controller.
+        assert_eq!(
+            unsafe { aerobat_controller_advance_f32(&mut *controller, h) },
+            AEROBAT_STATUS_OK
+        );
+    }
+}
+
+#[test]
+fn the_four_law_variants_in_float_evaluate_and_advance_bit_for_bit_as_the_rust_f32_laws() {
+    let gains =
+        DynamicGains::from_poles(&[Pole::Real(-1.5); 4], &[Pole::Real(-1.5); 2]).expect("stable");
+    check_bit_for_bit_f32(
+        &DynamicFeedbackOf::<f32>::new(params(), gains),
+        &config(AEROBAT_LAW_DYNAMIC),
+    );
+    let gains = QuasiStaticGains::from_poles(
+        &[Pole::Real(-1.5); 2],
+        &[Pole::Real(-1.5); 4],
+        &[Pole::Real(-1.5); 2],
+    )
+    .expect("stable");
+    check_bit_for_bit_f32(
+        &QuasiStaticFeedbackOf::<f32>::new(params(), gains),
+        &config(AEROBAT_LAW_QUASI_STATIC),
+    );
+    let mut c = config(AEROBAT_LAW_DYNAMIC);
+    c.position_poles.count = 5;
+    c.estimator = AEROBAT_ESTIMATOR_BOTH;
+    let gains = IntegralDynamicGains::from_poles(&[Pole::Real(-1.5); 5], &[Pole::Real(-1.5); 2])
+        .expect("stable");
+    check_bit_for_bit_f32(
+        &IntegralDynamicFeedbackOf::<f32>::new(params(), gains)
+            .with_estimator(Estimator::with_default_poles(EstimatorKind::Both)),
+        &c,
+    );
+    let mut c = config(AEROBAT_LAW_QUASI_STATIC);
+    c.along_poles.count = 3;
+    c.estimator = AEROBAT_ESTIMATOR_THRUST_SCALE;
+    let gains = IntegralQuasiStaticGains::from_poles(
+        &[Pole::Real(-1.5); 3],
+        &[Pole::Real(-1.5); 4],
+        &[Pole::Real(-1.5); 2],
+    )
+    .expect("stable");
+    check_bit_for_bit_f32(
+        &IntegralQuasiStaticFeedbackOf::<f32>::new(params(), gains)
+            .with_estimator(Estimator::with_default_poles(EstimatorKind::ThrustScale)),
+        &c,
+    );
+}
+
+#[test]
+fn a_float_controller_is_not_a_double_one() {
+    let c = config(AEROBAT_LAW_DYNAMIC);
+    let mut single = Box::new(AerobatControllerF32 {
+        storage: [0; AEROBAT_CONTROLLER_F32_WORDS],
+    });
+    // SAFETY: valid pointers.
+    assert_eq!(
+        unsafe { aerobat_controller_create_f32(&mut *single, &c) },
+        AEROBAT_STATUS_OK
+    );
+    let r = reference_at(0.0);
+    let x = state_at(0.0, &r);
+    // The double functions refuse float memory (and the float ones double memory).
+    let double_view = (&mut *single as *mut AerobatControllerF32).cast::<AerobatController>();
+    // SAFETY: the tag is read from the first 8 bytes only, which the float storage has.
+    let status = unsafe { aerobat_controller_reset(double_view, &c_state(&x), &c_reference(&r)) };
+    assert_eq!(status, AEROBAT_STATUS_NOT_CREATED);
+    let (mut double, status) = create(&c);
+    assert_eq!(status, AEROBAT_STATUS_OK);
+    // SAFETY: as above.
+    let status = unsafe {
+        aerobat_controller_reset_f32(
+            (&mut *double as *mut AerobatController).cast(),
+            &c_state_f32(&x),
+            &c_reference_f32(&r),
+        )
+    };
+    assert_eq!(status, AEROBAT_STATUS_NOT_CREATED);
+    // A rotation of float accuracy is accepted, one off by 1e-4 is not.
+    let mut off = c_state_f32(&x);
+    off.world_from_body[0] *= 1.0001;
+    // SAFETY: valid pointers.
+    let status = unsafe { aerobat_controller_reset_f32(&mut *single, &off, &c_reference_f32(&r)) };
+    assert_eq!(status, AEROBAT_STATUS_INVALID_ROTATION);
+    // SAFETY: valid pointers.
+    let status = unsafe {
+        aerobat_controller_reset_f32(&mut *single, &c_state_f32(&x), &c_reference_f32(&r))
+    };
+    assert_eq!(status, AEROBAT_STATUS_OK);
+    // SAFETY: a created controller.
+    assert_eq!(
+        unsafe { aerobat_controller_advance_f32(&mut *single, f32::NAN) },
+        AEROBAT_STATUS_INVALID_PERIOD
+    );
 }
 
 #[test]
@@ -538,5 +712,14 @@ fn the_storage_constants_describe_the_storage() {
         core::mem::align_of::<AerobatController>(),
         AEROBAT_CONTROLLER_ALIGN
     );
-    assert!(core::mem::size_of::<controller::Inner>() <= AEROBAT_CONTROLLER_SIZE);
+    assert!(core::mem::size_of::<controller::Inner<f64>>() <= AEROBAT_CONTROLLER_SIZE);
+    assert_eq!(
+        core::mem::size_of::<AerobatControllerF32>(),
+        AEROBAT_CONTROLLER_F32_SIZE
+    );
+    assert_eq!(
+        core::mem::align_of::<AerobatControllerF32>(),
+        AEROBAT_CONTROLLER_ALIGN
+    );
+    assert!(core::mem::size_of::<controller::Inner<f32>>() <= AEROBAT_CONTROLLER_F32_SIZE);
 }

@@ -2,7 +2,9 @@
 //! codes, the configuration, the measured state, the reference sample, the outputs and the
 //! opaque controller storage. Units are SI, frames as in docs/conventions.md: world z up,
 //! `world_from_body` = R with the body axes as columns, ω in body coordinates. Matrices are
-//! row-major `double[9]` (element (i, j) at `[3 * i + j]`).
+//! row-major `double[9]` (element (i, j) at `[3 * i + j]`). The `*F32` structs are the same in
+//! `float`, for the single-precision controller (`AerobatControllerF32`, the `*_f32` functions);
+//! the configuration is `double` for both (the design is computed in double and rounded once).
 
 /// A status code: `AEROBAT_STATUS_OK` or why a call failed (`aerobat_status_message` names it).
 pub type AerobatStatus = i32;
@@ -79,6 +81,14 @@ pub const AEROBAT_CONTROLLER_WORDS: usize = 288;
 
 const _: () = assert!(AEROBAT_CONTROLLER_WORDS * 8 == AEROBAT_CONTROLLER_SIZE);
 
+/// Bytes of single-precision controller memory (`AerobatControllerF32`); aligned to
+/// `AEROBAT_CONTROLLER_ALIGN`.
+pub const AEROBAT_CONTROLLER_F32_SIZE: usize = 1856;
+/// `AEROBAT_CONTROLLER_F32_SIZE` in 8-byte words.
+pub const AEROBAT_CONTROLLER_F32_WORDS: usize = 232;
+
+const _: () = assert!(AEROBAT_CONTROLLER_F32_WORDS * 8 == AEROBAT_CONTROLLER_F32_SIZE);
+
 /// Storage for one controller, owned by the caller (static, stack or heap) and initialized by
 /// `aerobat_controller_create`. Its contents are private; copy it only as a whole.
 #[repr(C)]
@@ -86,6 +96,15 @@ const _: () = assert!(AEROBAT_CONTROLLER_WORDS * 8 == AEROBAT_CONTROLLER_SIZE);
 pub struct AerobatController {
     /// Opaque.
     pub storage: [u64; AEROBAT_CONTROLLER_WORDS],
+}
+
+/// Storage for one single-precision controller (the law computes in `float`), owned by the
+/// caller and initialized by `aerobat_controller_create_f32`. Its contents are private.
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub struct AerobatControllerF32 {
+    /// Opaque.
+    pub storage: [u64; AEROBAT_CONTROLLER_F32_WORDS],
 }
 
 /// One pole, rad/s: `im == 0` is the real pole `re` (counts once), otherwise the conjugate pair
@@ -249,4 +268,90 @@ pub struct AerobatDiagnostics {
     /// On an `AEROBAT_STATUS_SINGULAR_*` status: the margin of the singular set met (see the
     /// status); NaN otherwise.
     pub error_margin: f64,
+}
+
+/// `AerobatState` in `float`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AerobatStateF32 {
+    /// r, world coordinates, m.
+    pub position_world: [f32; 3],
+    /// ṙ, world coordinates, m/s.
+    pub velocity_world: [f32; 3],
+    /// R (body → world), row-major; |RᵀR − I| ≤ 1e-5 per entry.
+    pub world_from_body: [f32; 9],
+    /// ω = vee(RᵀṘ), body coordinates, rad/s.
+    pub omega_body: [f32; 3],
+}
+
+/// `AerobatReference` in `float`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AerobatReferenceF32 {
+    /// Time, s.
+    pub t: f32,
+    /// r_R, ṙ_R, …, r_R⁽⁶⁾, world coordinates (m, m/s, …, m/s⁶); above `order`, zero.
+    pub position_derivatives: [[f32; 3]; 7],
+    /// R_R (reference → world), row-major; |R_RᵀR_R − I| ≤ 1e-5 per entry.
+    pub world_from_reference: [f32; 9],
+    /// ω̄_R and its first three derivatives, reference coordinates; above `order`, zero.
+    pub omega_derivatives: [[f32; 3]; 4],
+    /// f_R/m = ‖r̈_R − g‖ and its first two derivatives (m/s², m/s³, m/s⁴).
+    pub specific_thrust: [f32; 3],
+    /// The gravity vector, world coordinates, m/s².
+    pub gravity_world: [f32; 3],
+    /// `AEROBAT_ORDER_SNAP` or `AEROBAT_ORDER_FULL`.
+    pub order: u32,
+}
+
+/// `AerobatWrench` in `float`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AerobatWrenchF32 {
+    /// Collective thrust along body z, N.
+    pub thrust: f32,
+    /// Torque, body coordinates, N·m.
+    pub torque_body: [f32; 3],
+}
+
+/// `AerobatRateCommand` in `float`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AerobatRateCommandF32 {
+    /// Collective thrust along body z, N.
+    pub thrust: f32,
+    /// ω_cmd, body coordinates, rad/s (started at the measured ω by
+    /// `aerobat_controller_reset_f32`).
+    pub omega_body: [f32; 3],
+    /// The feed-forward ω̇, body coordinates, rad/s².
+    pub omega_dot_body: [f32; 3],
+}
+
+/// `AerobatAllocation` in `float` (factored in double by `aerobat_allocation_create_f32`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AerobatAllocationF32 {
+    /// A⁻¹, row-major: rotor forces (N) from (thrust N, τₓ, τ_y, τ_z N·m).
+    pub rotor_from_wrench: [f32; 16],
+}
+
+/// `AerobatDiagnostics` in `float`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AerobatDiagnosticsF32 {
+    /// Tilt error α ∈ [0, π], rad.
+    pub tilt_angle: f32,
+    /// Twist error δ ∈ (−π, π], rad.
+    pub twist_angle: f32,
+    /// D_zᶻ = ⟨ē_z, e_z⟩.
+    pub thrust_axis_alignment: f32,
+    /// The specific thrust the law uses, m/s² (signed).
+    pub free_fall_margin: f32,
+    /// Distance to the law's singular set (1 + D_zᶻ dynamic, D_zᶻ quasi-static).
+    pub singularity_margin: f32,
+    /// d̄ = R_Rᵀ (r − r_R), reference coordinates, m.
+    pub position_error_reference: [f32; 3],
+    /// On an `AEROBAT_STATUS_SINGULAR_*` status: the margin of the singular set met; NaN
+    /// otherwise.
+    pub error_margin: f32,
 }

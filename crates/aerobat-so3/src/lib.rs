@@ -3,6 +3,9 @@
 //! its angular-velocity relations (10)–(12), (14). Pure functions and small types on nalgebra; this
 //! crate knows nothing about quadrotors, time or simulation.
 //!
+//! The decomposition and hat/vee are generic over the scalar ([`Real`]: `f64`, the default, or
+//! `f32`); exp/log and their Jacobians are `f64`.
+//!
 //! Conventions: `hat(a)·b = a × b` (the paper's Skw), `vee` its inverse (skw); a rotation `R`
 //! maps body coordinates to world coordinates and its angular velocity in body coordinates is
 //! `ω = vee(Rᵀ Ṙ)`, so `Ṙ = R·hat(ω)`.
@@ -15,10 +18,14 @@
 pub use nalgebra;
 
 mod exp_log;
+mod real;
 mod tilt_twist;
 
 pub use exp_log::{exp, left_jacobian, log, right_jacobian, right_jacobian_inverse};
-pub use tilt_twist::{MIN_MARGIN, TiltTwist, TwistComponents, rot_z, tilt_angle};
+pub use real::Real;
+pub use tilt_twist::{
+    MIN_MARGIN, TiltTwist, TiltTwistOf, TwistComponents, TwistComponentsOf, rot_z, tilt_angle,
+};
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -53,8 +60,9 @@ pub enum So3Error {
 /// ```
 #[must_use]
 #[inline]
-pub fn hat(a: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+pub fn hat<T: Real>(a: &Vector3<T>) -> Matrix3<T> {
+    let zero = T::zero();
+    Matrix3::new(zero, -a.z, a.y, a.z, zero, -a.x, -a.y, a.x, zero)
 }
 
 /// The vector of the skew-symmetric part of `m` (the paper's skw): `vee(hat(a)) = a`.
@@ -72,11 +80,12 @@ pub fn hat(a: &Vector3<f64>) -> Matrix3<f64> {
 /// ```
 #[must_use]
 #[inline]
-pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
+pub fn vee<T: Real>(m: &Matrix3<T>) -> Vector3<T> {
+    let half = T::from_f64(0.5);
     Vector3::new(
-        0.5 * (m[(2, 1)] - m[(1, 2)]),
-        0.5 * (m[(0, 2)] - m[(2, 0)]),
-        0.5 * (m[(1, 0)] - m[(0, 1)]),
+        half * (m[(2, 1)] - m[(1, 2)]),
+        half * (m[(0, 2)] - m[(2, 0)]),
+        half * (m[(1, 0)] - m[(0, 1)]),
     )
 }
 

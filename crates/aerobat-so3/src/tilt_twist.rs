@@ -16,9 +16,7 @@ use core::f64::consts::PI;
 
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
-use crate::{So3Error, hat};
-#[cfg(not(feature = "std"))]
-use nalgebra::{ComplexField as _, RealField as _};
+use crate::{Real, So3Error, hat};
 
 /// Smallest margin 1 + D_zᶻ accepted by [`TiltTwist::from_rotation`] and
 /// [`TiltTwist::from_parts`]: the tilt angle is then within ≈ 1.4e-15 rad of π, P and δ are still
@@ -37,9 +35,10 @@ pub const MIN_MARGIN: f64 = 1e-30;
 /// ```
 #[must_use]
 #[inline]
-pub fn rot_z(angle: f64) -> Rotation3<f64> {
+pub fn rot_z<T: Real>(angle: T) -> Rotation3<T> {
     let (s, c) = angle.sin_cos();
-    Rotation3::from_matrix_unchecked(Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0))
+    let (zero, one) = (T::zero(), T::one());
+    Rotation3::from_matrix_unchecked(Matrix3::new(c, -s, zero, s, c, zero, zero, zero, one))
 }
 
 /// The tilt angle α = ∠(ē_z, e_z) ∈ [0, π] of an attitude error D = R_Rᵀ R: the angle between
@@ -62,57 +61,62 @@ pub fn rot_z(angle: f64) -> Rotation3<f64> {
 /// ```
 #[must_use]
 #[inline]
-pub fn tilt_angle(reference_from_body: &Rotation3<f64>) -> f64 {
+pub fn tilt_angle<T: Real>(reference_from_body: &Rotation3<T>) -> T {
     let m = reference_from_body.matrix();
     tilt_angle_of_axis(m[(0, 2)], m[(1, 2)], m[(2, 2)])
 }
 
 /// α = atan2(√(x² + y²), z) of [`tilt_angle`] for the thrust axis D_z = (x, y, z).
 #[inline]
-fn tilt_angle_of_axis(x: f64, y: f64, z: f64) -> f64 {
-    f64::atan2((x * x + y * y).sqrt(), z)
+fn tilt_angle_of_axis<T: Real>(x: T, y: T, z: T) -> T {
+    (x * x + y * y).sqrt().atan2(z)
 }
 
 /// `1 + z` for the z component of a unit vector (x, y, z), without cancellation when z < 0.
 #[inline]
-fn one_plus_z(x: f64, y: f64, z: f64) -> f64 {
-    if z >= 0.0 {
-        1.0 + z
+fn one_plus_z<T: Real>(x: T, y: T, z: T) -> T {
+    if z >= T::zero() {
+        T::one() + z
     } else {
-        (x * x + y * y) / (1.0 - z)
+        (x * x + y * y) / (T::one() - z)
     }
 }
 
 /// `true` when every entry of `m` is finite, branch-free: v·0 is ±0 for finite v and NaN
 /// otherwise, so the OR of the products' bits has exponent bits exactly when an entry is not
-/// finite (the test of `aerobat_core::FiniteCheck`, which sits above this crate).
+/// finite ([`Real::non_finite_bits`]; the test of `aerobat_core::FiniteCheck`, which sits above
+/// this crate).
 #[inline]
-fn all_finite(m: &Matrix3<f64>) -> bool {
+fn all_finite<T: Real>(m: &Matrix3<T>) -> bool {
     const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-    m.iter().fold(0, |bits, v| bits | (v * 0.0).to_bits()) & EXPONENT == 0
+    m.iter().fold(0, |bits, v| bits | v.non_finite_bits()) & EXPONENT == 0
 }
 
 /// Wraps an angle in [−π, π] into (−π, π].
 #[inline]
-fn wrap_half_open(angle: f64) -> f64 {
-    if angle <= -PI {
-        angle + 2.0 * PI
+fn wrap_half_open<T: Real>(angle: T) -> T {
+    let pi = T::from_f64(PI);
+    if angle <= -pi {
+        angle + T::from_f64(2.0) * pi
     } else {
         angle
     }
 }
 
 /// The twist of a decomposition as (sin δ, cos δ) = (Δ₁₀, Δ₀₀), unit to rounding
-/// ([`TiltTwist::twist_components`]).
+/// ([`TiltTwistOf::twist_components`]), in the scalar `T`; [`TwistComponents`] is the `f64` one.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TwistComponents {
+pub struct TwistComponentsOf<T: Real> {
     /// Δ₁₀ = sin δ.
-    pub sin: f64,
+    pub sin: T,
     /// Δ₀₀ = cos δ.
-    pub cos: f64,
+    pub cos: T,
 }
 
-impl TwistComponents {
+/// The twist components in `f64`.
+pub type TwistComponents = TwistComponentsOf<f64>;
+
+impl<T: Real> TwistComponentsOf<T> {
     /// δ = atan2(sin, cos) ∈ (−π, π], by the half-angle identity tan(δ/2) = sin/(1 + cos) =
     /// (1 − cos)/sin for a pair on the unit circle (to rounding): 2·atan(sin/(1 + cos)) when
     /// cos ≥ 0, ±π − 2·atan(sin/(1 − cos)) when cos < 0. Each ratio lies in [−1, 1] and its
@@ -130,14 +134,16 @@ impl TwistComponents {
     /// ```
     #[must_use]
     #[inline]
-    pub fn angle(&self) -> f64 {
+    pub fn angle(&self) -> T {
         let (sin, cos) = (self.sin, self.cos);
-        if cos >= 0.0 {
-            2.0 * libm::atan(sin / (1.0 + cos))
+        let (zero, one, two) = (T::zero(), T::one(), T::from_f64(2.0));
+        if cos >= zero {
+            two * (sin / (one + cos)).atan()
         } else {
             // −0 ≥ 0: δ = π, not −π, at (−0, −1); a tiny negative sin rounds to −π, wrapped too.
-            let half_turn = if sin >= 0.0 { PI } else { -PI };
-            wrap_half_open(half_turn - 2.0 * libm::atan(sin / (1.0 - cos)))
+            let pi = T::from_f64(PI);
+            let half_turn = if sin >= zero { pi } else { -pi };
+            wrap_half_open(half_turn - two * (sin / (one - cos)).atan())
         }
     }
 }
@@ -146,7 +152,8 @@ impl TwistComponents {
 /// Δ = Rz(δ) about the body thrust axis.
 ///
 /// It is parameterized by D_z (the body thrust axis in reference coordinates, the last column
-/// of D and of P) and δ ∈ (−π, π]. It is defined everywhere except D_z = −e_z.
+/// of D and of P) and δ ∈ (−π, π]. It is defined everywhere except D_z = −e_z. Generic over the
+/// scalar `T` ([`Real`]); [`TiltTwist`] is the `f64` one.
 ///
 /// # Example
 /// ```
@@ -160,14 +167,17 @@ impl TwistComponents {
 /// # Ok::<(), aerobat_so3::So3Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TiltTwist {
-    d_z: Vector3<f64>,
-    delta: f64,
-    margin: f64,
-    inv_margin: f64,
+pub struct TiltTwistOf<T: Real> {
+    d_z: Vector3<T>,
+    delta: T,
+    margin: T,
+    inv_margin: T,
 }
 
-impl TiltTwist {
+/// The tilt–twist decomposition in `f64`.
+pub type TiltTwist = TiltTwistOf<f64>;
+
+impl<T: Real> TiltTwistOf<T> {
     /// Decomposes the attitude error `d = R_Rᵀ R`.
     ///
     /// Fails with [`So3Error::Singular`] when 1 + D_zᶻ ≤ [`MIN_MARGIN`] and with
@@ -181,8 +191,8 @@ impl TiltTwist {
     /// assert!(matches!(TiltTwist::from_rotation(&upside_down), Err(So3Error::Singular { .. })));
     /// ```
     #[inline]
-    pub fn from_rotation(d: &Rotation3<f64>) -> Result<Self, So3Error> {
-        Self::from_rotation_with_margin(d, MIN_MARGIN)
+    pub fn from_rotation(d: &Rotation3<T>) -> Result<Self, So3Error> {
+        Self::from_rotation_with_margin(d, T::from_f64(MIN_MARGIN))
     }
 
     /// Like [`TiltTwist::from_rotation`], but fails when 1 + D_zᶻ ≤ `min_margin`.
@@ -196,10 +206,7 @@ impl TiltTwist {
     /// assert!(TiltTwist::from_rotation_with_margin(&tilted, 1e-3).is_ok());
     /// ```
     #[inline]
-    pub fn from_rotation_with_margin(
-        d: &Rotation3<f64>,
-        min_margin: f64,
-    ) -> Result<Self, So3Error> {
+    pub fn from_rotation_with_margin(d: &Rotation3<T>, min_margin: T) -> Result<Self, So3Error> {
         let m = d.matrix();
         if !all_finite(m) {
             return Err(So3Error::NonFinite {
@@ -209,13 +216,15 @@ impl TiltTwist {
         let d_z = Vector3::new(m[(0, 2)], m[(1, 2)], m[(2, 2)]);
         let margin = one_plus_z(d_z.x, d_z.y, d_z.z);
         if !(margin > min_margin) {
-            return Err(So3Error::Singular { margin });
+            return Err(So3Error::Singular {
+                margin: margin.to_f64(),
+            });
         }
         let mut tt = Self {
             d_z,
-            delta: 0.0,
+            delta: T::zero(),
             margin,
-            inv_margin: 1.0 / margin,
+            inv_margin: T::one() / margin,
         };
         tt.delta = tt.twist_components_of(d).angle();
         Ok(tt)
@@ -237,28 +246,30 @@ impl TiltTwist {
     /// # Ok::<(), aerobat_so3::So3Error>(())
     /// ```
     #[inline]
-    pub fn twist_components(d: &Rotation3<f64>) -> Result<TwistComponents, So3Error> {
+    pub fn twist_components(d: &Rotation3<T>) -> Result<TwistComponentsOf<T>, So3Error> {
         let m = d.matrix();
         let margin = one_plus_z(m[(0, 2)], m[(1, 2)], m[(2, 2)]);
-        if !(margin > MIN_MARGIN) {
-            return Err(So3Error::Singular { margin });
+        if !(margin > T::from_f64(MIN_MARGIN)) {
+            return Err(So3Error::Singular {
+                margin: margin.to_f64(),
+            });
         }
         let tt = Self {
             d_z: Vector3::new(m[(0, 2)], m[(1, 2)], m[(2, 2)]),
-            delta: 0.0,
+            delta: T::zero(),
             margin,
-            inv_margin: 1.0 / margin,
+            inv_margin: T::one() / margin,
         };
         Ok(tt.twist_components_of(d))
     }
 
     /// (Δ₁₀, Δ₀₀) of Δ = PᵀD: columns 0 and 1 of P against column 0 of D.
     #[inline]
-    fn twist_components_of(&self, d: &Rotation3<f64>) -> TwistComponents {
+    fn twist_components_of(&self, d: &Rotation3<T>) -> TwistComponentsOf<T> {
         let p = self.tilt();
         let p = p.matrix();
         let d_x = d.matrix().column(0);
-        TwistComponents {
+        TwistComponentsOf {
             sin: p.column(1).dot(&d_x),
             cos: p.column(0).dot(&d_x),
         }
@@ -277,50 +288,53 @@ impl TiltTwist {
     /// assert_relative_eq!(TiltTwist::from_rotation(&tt.to_rotation())?.twist(), 0.5, epsilon = 1e-14);
     /// # Ok::<(), aerobat_so3::So3Error>(())
     /// ```
-    pub fn from_parts(d_z: &Unit<Vector3<f64>>, delta: f64) -> Result<Self, So3Error> {
+    pub fn from_parts(d_z: &Unit<Vector3<T>>, delta: T) -> Result<Self, So3Error> {
         if !(d_z.iter().all(|v| v.is_finite()) && delta.is_finite()) {
             return Err(So3Error::NonFinite {
                 what: "TiltTwist::from_parts",
             });
         }
         let margin = one_plus_z(d_z.x, d_z.y, d_z.z);
-        if !(margin > MIN_MARGIN) {
-            return Err(So3Error::Singular { margin });
+        if !(margin > T::from_f64(MIN_MARGIN)) {
+            return Err(So3Error::Singular {
+                margin: margin.to_f64(),
+            });
         }
-        let wrapped = wrap_half_open(libm::atan2(delta.sin(), delta.cos()));
+        let (sin, cos) = delta.sin_cos();
+        let wrapped = wrap_half_open(sin.atan2_libm(cos));
         Ok(Self {
             d_z: d_z.into_inner(),
             delta: wrapped,
             margin,
-            inv_margin: 1.0 / margin,
+            inv_margin: T::one() / margin,
         })
     }
 
     /// The body thrust axis in reference coordinates, D_z = P_z (the last column of D).
     #[must_use]
     #[inline]
-    pub fn thrust_axis(&self) -> Vector3<f64> {
+    pub fn thrust_axis(&self) -> Vector3<T> {
         self.d_z
     }
 
     /// The twist angle δ ∈ (−π, π] about the body thrust axis.
     #[must_use]
     #[inline]
-    pub fn twist(&self) -> f64 {
+    pub fn twist(&self) -> T {
         self.delta
     }
 
     /// The margin 1 + D_zᶻ ∈ (0, 2] to the singular set (computed without cancellation).
     #[must_use]
     #[inline]
-    pub fn margin(&self) -> f64 {
+    pub fn margin(&self) -> T {
         self.margin
     }
 
     /// 1/(1 + D_zᶻ), the factor that appears in P, W and (11).
     #[must_use]
     #[inline]
-    pub fn inv_margin(&self) -> f64 {
+    pub fn inv_margin(&self) -> T {
         self.inv_margin
     }
 
@@ -337,7 +351,7 @@ impl TiltTwist {
     /// ```
     #[must_use]
     #[inline]
-    pub fn tilt_angle(&self) -> f64 {
+    pub fn tilt_angle(&self) -> T {
         tilt_angle_of_axis(self.d_z.x, self.d_z.y, self.d_z.z)
     }
 
@@ -354,10 +368,10 @@ impl TiltTwist {
     /// # Ok::<(), aerobat_so3::So3Error>(())
     /// ```
     #[must_use]
-    pub fn tilt_axis(&self) -> Option<Unit<Vector3<f64>>> {
-        let axis = Vector3::new(-self.d_z.y, self.d_z.x, 0.0);
-        let n = axis.norm();
-        (n > 0.0).then(|| Unit::new_unchecked(axis / n))
+    pub fn tilt_axis(&self) -> Option<Unit<Vector3<T>>> {
+        let axis = Vector3::new(-self.d_z.y, self.d_z.x, T::zero());
+        let n = (axis.x * axis.x + axis.y * axis.y).sqrt();
+        (n > T::zero()).then(|| Unit::new_unchecked(axis / n))
     }
 
     /// The tilt P of eq. (8), built from D_z alone: the minimal-angle rotation with P·e_z = D_z.
@@ -373,15 +387,16 @@ impl TiltTwist {
     /// # Ok::<(), aerobat_so3::So3Error>(())
     /// ```
     #[must_use]
-    pub fn tilt(&self) -> Rotation3<f64> {
+    pub fn tilt(&self) -> Rotation3<T> {
         let (x, y, z) = (self.d_z.x, self.d_z.y, self.d_z.z);
         let k = self.inv_margin;
+        let one = T::one();
         Rotation3::from_matrix_unchecked(Matrix3::new(
-            1.0 - x * x * k,
+            one - x * x * k,
             -x * y * k,
             x,
             -x * y * k,
-            1.0 - y * y * k,
+            one - y * y * k,
             y,
             -x,
             -y,
@@ -392,14 +407,14 @@ impl TiltTwist {
     /// The twist Δ = Rz(δ).
     #[must_use]
     #[inline]
-    pub fn twist_rotation(&self) -> Rotation3<f64> {
+    pub fn twist_rotation(&self) -> Rotation3<T> {
         rot_z(self.delta)
     }
 
     /// D = P·Δ.
     #[must_use]
     #[inline]
-    pub fn to_rotation(&self) -> Rotation3<f64> {
+    pub fn to_rotation(&self) -> Rotation3<T> {
         self.tilt() * self.twist_rotation()
     }
 
@@ -415,10 +430,11 @@ impl TiltTwist {
     /// # Ok::<(), aerobat_so3::So3Error>(())
     /// ```
     #[must_use]
-    pub fn w_matrix(&self) -> Matrix3<f64> {
+    pub fn w_matrix(&self) -> Matrix3<T> {
         let (s, c) = self.delta.sin_cos();
         let k = self.inv_margin;
-        Matrix3::new(c, s, 0.0, -s, c, 0.0, self.d_z.x * k, self.d_z.y * k, 1.0)
+        let (zero, one) = (T::zero(), T::one());
+        Matrix3::new(c, s, zero, -s, c, zero, self.d_z.x * k, self.d_z.y * k, one)
     }
 
     /// W⁻¹: ϖ = W⁻¹·ω_D.
@@ -433,20 +449,21 @@ impl TiltTwist {
     /// # Ok::<(), aerobat_so3::So3Error>(())
     /// ```
     #[must_use]
-    pub fn w_matrix_inverse(&self) -> Matrix3<f64> {
+    pub fn w_matrix_inverse(&self) -> Matrix3<T> {
         let (s, c) = self.delta.sin_cos();
         let k = self.inv_margin;
         let (x, y) = (self.d_z.x, self.d_z.y);
+        let (zero, one) = (T::zero(), T::one());
         Matrix3::new(
             c,
             -s,
-            0.0,
+            zero,
             s,
             c,
-            0.0,
+            zero,
             -k * (x * c + y * s),
             -k * (y * c - x * s),
-            1.0,
+            one,
         )
     }
 
@@ -454,7 +471,7 @@ impl TiltTwist {
     /// ϖ = (ω_Pˣ, ω_Pʸ, δ̇).
     #[must_use]
     #[inline]
-    pub fn omega_from_rates(&self, varpi: &Vector3<f64>) -> Vector3<f64> {
+    pub fn omega_from_rates(&self, varpi: &Vector3<T>) -> Vector3<T> {
         self.w_matrix() * varpi
     }
 
@@ -471,7 +488,7 @@ impl TiltTwist {
     /// # Ok::<(), aerobat_so3::So3Error>(())
     /// ```
     #[must_use]
-    pub fn rates_from_omega(&self, omega_d: &Vector3<f64>) -> Vector3<f64> {
+    pub fn rates_from_omega(&self, omega_d: &Vector3<T>) -> Vector3<T> {
         let (s, c) = self.delta.sin_cos();
         let wx = c * omega_d.x - s * omega_d.y;
         let wy = s * omega_d.x + c * omega_d.y;
@@ -481,14 +498,14 @@ impl TiltTwist {
     /// ω_Pᶻ from the constraint (11): D_zˣ ω_Pˣ + D_zʸ ω_Pʸ − (1 + D_zᶻ) ω_Pᶻ = 0.
     #[must_use]
     #[inline]
-    pub fn tilt_omega_z(&self, omega_px: f64, omega_py: f64) -> f64 {
+    pub fn tilt_omega_z(&self, omega_px: T, omega_py: T) -> T {
         (self.d_z.x * omega_px + self.d_z.y * omega_py) * self.inv_margin
     }
 
     /// The full angular velocity of P, ω_P = vee(PᵀṖ), from its free components (ω_Pˣ, ω_Pʸ).
     #[must_use]
     #[inline]
-    pub fn tilt_omega(&self, omega_px: f64, omega_py: f64) -> Vector3<f64> {
+    pub fn tilt_omega(&self, omega_px: T, omega_py: T) -> Vector3<T> {
         Vector3::new(omega_px, omega_py, self.tilt_omega_z(omega_px, omega_py))
     }
 
@@ -507,7 +524,7 @@ impl TiltTwist {
     /// # Ok::<(), aerobat_so3::So3Error>(())
     /// ```
     #[must_use]
-    pub fn tilt_omega_from_axis_rate(&self, d_z_dot: &Vector3<f64>) -> Vector3<f64> {
+    pub fn tilt_omega_from_axis_rate(&self, d_z_dot: &Vector3<T>) -> Vector3<T> {
         let p = self.tilt();
         let m = p.matrix();
         let p_x = m.column(0);
@@ -517,7 +534,7 @@ impl TiltTwist {
 
     /// Ṗ = P·hat(ω_P) given the rate Ḋ_z of the thrust axis.
     #[must_use]
-    pub fn tilt_derivative(&self, d_z_dot: &Vector3<f64>) -> Matrix3<f64> {
+    pub fn tilt_derivative(&self, d_z_dot: &Vector3<T>) -> Matrix3<T> {
         self.tilt().matrix() * hat(&self.tilt_omega_from_axis_rate(d_z_dot))
     }
 }

@@ -4,16 +4,16 @@
 //! λ₋₁∫δ = 0 for 3 twist poles, and the model r̈ = g + â + k̂ R e₃ ξ₁ of the estimator.
 
 use aerobat_core::{
-    ControlError, ControlOutput, Controller, ReferenceOrder, ReferenceSample, RigidBodyParams,
-    RigidBodyState,
+    ControlError, ControlOutput, Controller, Real, ReferenceOrder, ReferenceSampleOf,
+    RigidBodyParams, RigidBodyParamsOf, RigidBodyStateOf,
 };
 use nalgebra::{Vector2, Vector3};
 
 use super::augment::{Augmentation, Solved};
 use super::estimator::{AntiWindup, Estimator};
 use super::gains::IntegralDynamicGains;
-use super::state::IntegralState;
-use crate::dynamic::{DynamicFeedback, DynamicTerms, InitialThrust};
+use super::state::IntegralStateOf;
+use crate::dynamic::{DynamicFeedbackOf, DynamicTerms, InitialThrust};
 use crate::gains::DynamicGains;
 use crate::inversion::check_finite;
 use crate::thresholds::Thresholds;
@@ -29,6 +29,8 @@ use crate::thresholds::Thresholds;
 ///
 /// With a plant matching the model, from the consistent start, d(t) is exactly the solution of
 /// the designed 5th- (or 4th-) order ODE from (0, d, ḋ, d̈, d⁽³⁾)(0).
+///
+/// Generic over the scalar `T` ([`Real`]); [`IntegralDynamicFeedback`] is the `f64` law.
 ///
 /// # Example
 /// ```
@@ -50,43 +52,46 @@ use crate::thresholds::Thresholds;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct IntegralDynamicFeedback {
+pub struct IntegralDynamicFeedbackOf<T: Real> {
     /// The plain law: model, thresholds, ξ(0) (its gains are not used).
-    law: DynamicFeedback,
+    law: DynamicFeedbackOf<T>,
     gains: IntegralDynamicGains,
-    augmentation: Augmentation,
+    augmentation: Augmentation<T>,
     /// Λ₀…Λ₃'s diagonals (the gains on d … d⁽³⁾).
-    lambda: [Vector3<f64>; 4],
+    lambda: [Vector3<T>; 4],
     /// Λ₋₁'s diagonal (0 on axes without the integral).
-    lambda_integral: Vector3<f64>,
+    lambda_integral: Vector3<T>,
     /// [λ₀, λ₁] and λ₋₁ of δ.
-    twist: [f64; 2],
-    twist_integral: f64,
+    twist: [T; 2],
+    twist_integral: T,
 }
 
-impl IntegralDynamicFeedback {
+/// The integral dynamic feedback in `f64`.
+pub type IntegralDynamicFeedback = IntegralDynamicFeedbackOf<f64>;
+
+impl<T: Real> IntegralDynamicFeedbackOf<T> {
     /// The law for the model `params` with `gains`, no estimator, default [`AntiWindup`],
     /// [`Thresholds`] and [`InitialThrust::Nominal`].
     #[must_use]
     pub fn new(params: RigidBodyParams, gains: IntegralDynamicGains) -> Self {
         let p = gains.position();
+        let t = T::from_f64;
         let feedback = p.map(|g| g.feedback());
-        let lambda =
-            core::array::from_fn(|i| Vector3::new(feedback[0][i], feedback[1][i], feedback[2][i]));
-        let anti_windup = AntiWindup::default();
+        let lambda = core::array::from_fn(|i| {
+            Vector3::new(t(feedback[0][i]), t(feedback[1][i]), t(feedback[2][i]))
+        });
         let mut law = Self {
-            law: DynamicFeedback::new(params, DynamicGains::default()),
+            law: DynamicFeedbackOf::new(params, DynamicGains::default()),
             gains,
-            augmentation: Augmentation {
-                position_bound: Vector3::zeros(),
-                twist_bound: 0.0,
-                estimator: None,
-                anti_windup,
-            },
+            augmentation: Augmentation::new(),
             lambda,
-            lambda_integral: Vector3::new(p[0].integral(), p[1].integral(), p[2].integral()),
-            twist: gains.twist().feedback(),
-            twist_integral: gains.twist().integral(),
+            lambda_integral: Vector3::new(
+                t(p[0].integral()),
+                t(p[1].integral()),
+                t(p[2].integral()),
+            ),
+            twist: gains.twist().feedback().map(t),
+            twist_integral: t(gains.twist().integral()),
         };
         law.set_bounds();
         law
@@ -102,26 +107,27 @@ impl IntegralDynamicFeedback {
                 0.0
             }
         };
-        self.augmentation.position_bound = Vector3::new(bound(&p[0]), bound(&p[1]), bound(&p[2]));
+        self.augmentation.position_bound =
+            Vector3::new(bound(&p[0]), bound(&p[1]), bound(&p[2])).map(T::from_f64);
         let t = self.gains.twist();
-        self.augmentation.twist_bound = if t.has_integral() {
+        self.augmentation.twist_bound = T::from_f64(if t.has_integral() {
             t.integral_bound(a.angular_acceleration())
         } else {
             0.0
-        };
+        });
     }
 
     /// The same law with an online estimate.
     #[must_use]
     pub fn with_estimator(mut self, estimator: Estimator) -> Self {
-        self.augmentation.estimator = Some(estimator);
+        self.augmentation.set_estimator(estimator);
         self
     }
 
     /// The same law with other anti-windup limits.
     #[must_use]
     pub fn with_anti_windup(mut self, anti_windup: AntiWindup) -> Self {
-        self.augmentation.anti_windup = anti_windup;
+        self.augmentation.set_anti_windup(anti_windup);
         self.set_bounds();
         self
     }
@@ -140,9 +146,9 @@ impl IntegralDynamicFeedback {
         self
     }
 
-    /// The controller's model of the vehicle.
+    /// The controller's model of the vehicle (in its scalar).
     #[must_use]
-    pub fn params(&self) -> &RigidBodyParams {
+    pub fn params(&self) -> &RigidBodyParamsOf<T> {
         self.law.params()
     }
 
@@ -167,7 +173,7 @@ impl IntegralDynamicFeedback {
     /// The bounds of the position integrals (m·s, 0 on axes without one) and of the twist
     /// integral (rad·s) that the anti-windup implies for these gains.
     #[must_use]
-    pub fn integral_bounds(&self) -> (Vector3<f64>, f64) {
+    pub fn integral_bounds(&self) -> (Vector3<T>, T) {
         (
             self.augmentation.position_bound,
             self.augmentation.twist_bound,
@@ -182,44 +188,44 @@ impl IntegralDynamicFeedback {
 }
 
 /// The terms of one evaluation: the clamped estimate and integrals.
-struct Terms<'a> {
-    law: &'a IntegralDynamicFeedback,
-    scale: f64,
-    gravity_world: Vector3<f64>,
-    position_integral: Vector3<f64>,
-    twist_integral: f64,
+struct Terms<'a, T: Real> {
+    law: &'a IntegralDynamicFeedbackOf<T>,
+    scale: T,
+    gravity_world: Vector3<T>,
+    position_integral: Vector3<T>,
+    twist_integral: T,
 }
 
-impl DynamicTerms for Terms<'_> {
+impl<T: Real> DynamicTerms<T> for Terms<'_, T> {
     const AUGMENTED: bool = true;
     #[inline(always)]
-    fn thrust_scale(&self) -> f64 {
+    fn thrust_scale(&self) -> T {
         self.scale
     }
     #[inline(always)]
-    fn gravity_world(&self, _r: &ReferenceSample) -> Vector3<f64> {
+    fn gravity_world(&self, _r: &ReferenceSampleOf<T>) -> Vector3<T> {
         self.gravity_world
     }
     #[inline(always)]
-    fn lambda(&self) -> &[Vector3<f64>; 4] {
+    fn lambda(&self) -> &[Vector3<T>; 4] {
         &self.law.lambda
     }
     #[inline(always)]
-    fn position_integral_term(&self) -> Vector3<f64> {
+    fn position_integral_term(&self) -> Vector3<T> {
         -self
             .law
             .lambda_integral
             .component_mul(&self.position_integral)
     }
     #[inline(always)]
-    fn twist_command(&self, delta: f64, rate: f64) -> f64 {
+    fn twist_command(&self, delta: T, rate: T) -> T {
         let [l0, l1] = self.law.twist;
         -(l0 * delta + l1 * rate + self.law.twist_integral * self.twist_integral)
     }
 }
 
-impl Controller for IntegralDynamicFeedback {
-    type State = (Vector2<f64>, IntegralState);
+impl<T: Real> Controller<T> for IntegralDynamicFeedbackOf<T> {
+    type State = (Vector2<T>, IntegralStateOf<T>);
 
     fn singularity_margin_meaning(&self) -> &'static str {
         self.law.singularity_margin_meaning()
@@ -236,23 +242,28 @@ impl Controller for IntegralDynamicFeedback {
 
     /// ξ(0) as the plain law, the integral state at its consistent start
     /// ([`IntegralState::consistent`]).
-    fn initial_state(&self, t: f64, x: &RigidBodyState, r: &ReferenceSample) -> Self::State {
+    fn initial_state(
+        &self,
+        t: T,
+        x: &RigidBodyStateOf<T>,
+        r: &ReferenceSampleOf<T>,
+    ) -> Self::State {
         (
             self.law.initial_state(t, x, r),
-            IntegralState::consistent(x),
+            IntegralStateOf::consistent(x),
         )
     }
 
     fn evaluate(
         &self,
-        _t: f64,
-        x: &RigidBodyState,
+        _t: T,
+        x: &RigidBodyStateOf<T>,
         z: &Self::State,
-        r: &ReferenceSample,
-    ) -> Result<ControlOutput<Self::State>, ControlError> {
+        r: &ReferenceSampleOf<T>,
+    ) -> Result<ControlOutput<Self::State, T>, ControlError> {
         let (xi, state) = z;
         let s = state.to_array();
-        let mut values = [0.0; 13];
+        let mut values = [T::zero(); 13];
         values[0] = xi.x;
         values[1] = xi.y;
         values[2..].copy_from_slice(&s);
@@ -276,7 +287,7 @@ impl Controller for IntegralDynamicFeedback {
             thrust: sol.wrench.thrust,
         };
         let rates = a.rates(state, x, &r.gravity_world, (scale, &disturbance), &solved);
-        if !aerobat_core::Tangent::is_finite(&rates) {
+        if !aerobat_core::Tangent::<T>::is_finite(&rates) {
             return Err(ControlError::NonFinite {
                 what: "controller state derivative",
             });
@@ -294,13 +305,13 @@ impl Controller for IntegralDynamicFeedback {
     fn advance_held(
         &self,
         z: &Self::State,
-        output: &ControlOutput<Self::State>,
-        h: f64,
+        output: &ControlOutput<Self::State, T>,
+        h: T,
     ) -> Self::State {
         let (xi, state) = z;
         let u = output.state_derivative.0.y;
         (
-            Vector2::new(xi.x + h * xi.y + 0.5 * h * h * u, xi.y + h * u),
+            Vector2::new(xi.x + h * xi.y + T::from_f64(0.5) * h * h * u, xi.y + h * u),
             aerobat_core::State::retract(state, &output.state_derivative.1, h),
         )
     }

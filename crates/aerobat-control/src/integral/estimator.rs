@@ -3,9 +3,10 @@
 //! acceleration â, with designed 2nd-order error dynamics; and the anti-windup limits of the
 //! integrals and the estimate, in physical units ([`AntiWindup`]).
 
+use aerobat_core::Real;
 use nalgebra::Vector3;
 
-use super::state::IntegralState;
+use super::state::IntegralStateOf;
 use crate::error::ControlDesignError;
 use crate::gains::{Pole, ScalarGains};
 
@@ -97,19 +98,20 @@ impl Estimator {
     /// observer itself keeps tracking.
     #[allow(clippy::too_many_arguments)]
     #[inline]
-    pub(crate) fn rates(
+    pub(crate) fn rates<T: Real>(
         &self,
-        state: &IntegralState,
-        velocity_world: &Vector3<f64>,
-        thrust_axis_world: &Vector3<f64>,
-        xi1: f64,
-        gravity_world: &Vector3<f64>,
-        model: (f64, &Vector3<f64>),
-        limits: &AntiWindup,
+        gains: &[T; 2],
+        state: &IntegralStateOf<T>,
+        velocity_world: &Vector3<T>,
+        thrust_axis_world: &Vector3<T>,
+        xi1: T,
+        gravity_world: &Vector3<T>,
+        model: (T, &Vector3<T>),
+        limits: &WindupLimits<T>,
         adapt: bool,
-        rate: &mut IntegralState,
+        rate: &mut IntegralStateOf<T>,
     ) {
-        let [l0, l1] = *self.gains.coefficients();
+        let [l0, l1] = *gains;
         let (k, a) = model;
         let e = velocity_world - state.velocity_estimate_world;
         rate.velocity_estimate_world = gravity_world + a + thrust_axis_world * (k * xi1) + e * l1;
@@ -118,7 +120,7 @@ impl Estimator {
             if adapt && self.kind.estimates_scale() && xi1.abs() >= limits.min_specific_thrust {
                 l0 * along / xi1
             } else {
-                0.0
+                T::zero()
             };
         rate.thrust_scale = bounded_rate(
             state.thrust_scale,
@@ -147,7 +149,7 @@ impl Estimator {
 /// `value` clamped into [lo, hi] with bounds validated at construction (lo ≤ hi): what
 /// `f64::clamp` computes, without its panic on lo > hi, which the hot path must not contain.
 #[inline]
-pub(crate) fn clamp_validated(value: f64, lo: f64, hi: f64) -> f64 {
+pub(crate) fn clamp_validated<T: Real>(value: T, lo: T, hi: T) -> T {
     if value < lo {
         lo
     } else if value > hi {
@@ -160,9 +162,10 @@ pub(crate) fn clamp_validated(value: f64, lo: f64, hi: f64) -> f64 {
 /// The rate of a state kept in [lo, hi]: zero where the state is at (or past) a bound and the
 /// rate points outward (conditional integration), the rate itself otherwise.
 #[inline]
-pub(crate) fn bounded_rate(value: f64, rate: f64, lo: f64, hi: f64) -> f64 {
-    if (value >= hi && rate > 0.0) || (value <= lo && rate < 0.0) {
-        0.0
+pub(crate) fn bounded_rate<T: Real>(value: T, rate: T, lo: T, hi: T) -> T {
+    let zero = T::zero();
+    if (value >= hi && rate > zero) || (value <= lo && rate < zero) {
+        zero
     } else {
         rate
     }
@@ -314,9 +317,38 @@ impl AntiWindup {
         thrust >= self.thrust_range[0] && thrust <= self.thrust_range[1]
     }
 
+    /// The limits the laws read on every evaluation, in their scalar `T`.
+    pub(crate) fn limits<T: Real>(&self) -> WindupLimits<T> {
+        let t = T::from_f64;
+        WindupLimits {
+            thrust_scale: self.thrust_scale.map(t),
+            disturbance: t(self.disturbance),
+            thrust_range: self.thrust_range.map(t),
+            min_specific_thrust: t(self.min_specific_thrust),
+        }
+    }
+}
+
+/// The limits of an [`AntiWindup`] that an evaluation reads, in the law's scalar `T` (cached
+/// at construction).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct WindupLimits<T: Real> {
+    pub thrust_scale: [T; 2],
+    pub disturbance: T,
+    pub thrust_range: [T; 2],
+    pub min_specific_thrust: T,
+}
+
+impl<T: Real> WindupLimits<T> {
+    /// `true` when a commanded thrust (N) lets the integrals and the estimate run.
+    #[inline]
+    pub(crate) fn integrates_at(&self, thrust: T) -> bool {
+        thrust >= self.thrust_range[0] && thrust <= self.thrust_range[1]
+    }
+
     /// The model (k̂, â) the law uses: the estimate clamped into its bounds.
     #[inline]
-    pub(crate) fn model(&self, state: &IntegralState) -> (f64, Vector3<f64>) {
+    pub(crate) fn model(&self, state: &IntegralStateOf<T>) -> (T, Vector3<T>) {
         let b = self.disturbance;
         (
             clamp_validated(

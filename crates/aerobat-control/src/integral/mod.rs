@@ -17,10 +17,10 @@ mod gains;
 mod quasi_static;
 mod state;
 
-pub use dynamic::IntegralDynamicFeedback;
+pub use dynamic::{IntegralDynamicFeedback, IntegralDynamicFeedbackOf};
 pub use estimator::{AntiWindup, DEFAULT_ESTIMATOR_POLE, Estimator, EstimatorKind};
 pub use gains::{IntegralDynamicGains, IntegralGains, IntegralQuasiStaticGains};
-pub use quasi_static::IntegralQuasiStaticFeedback;
-pub use state::IntegralState;
+pub use quasi_static::{IntegralQuasiStaticFeedback, IntegralQuasiStaticFeedbackOf};
+pub use state::{IntegralState, IntegralStateOf};
 
 pub(crate) use estimator::{bounded_rate, clamp_validated};

@@ -4,18 +4,18 @@
 //! estimator's model in the force balance.
 
 use aerobat_core::{
-    ControlError, ControlOutput, Controller, Diagnostics, ReferenceOrder, ReferenceSample,
-    RigidBodyParams, RigidBodyState, Singularity,
+    ControlError, ControlOutput, Controller, DiagnosticsOf, Real, ReferenceOrder,
+    ReferenceSampleOf, RigidBodyParams, RigidBodyParamsOf, RigidBodyStateOf, Singularity,
 };
 use nalgebra::{Vector2, Vector3};
 
 use super::augment::{Augmentation, Solved};
 use super::estimator::{AntiWindup, Estimator};
 use super::gains::IntegralQuasiStaticGains;
-use super::state::IntegralState;
+use super::state::IntegralStateOf;
 use crate::gains::QuasiStaticGains;
-use crate::inversion::{AttitudeError, check_finite};
-use crate::quasi_static::{ErrorFrame, QuasiStaticFeedback, QuasiStaticTerms};
+use crate::inversion::{AttitudeErrorOf, check_finite};
+use crate::quasi_static::{ErrorFrame, QuasiStaticFeedbackOf, QuasiStaticTerms};
 use crate::thresholds::Thresholds;
 
 /// The quasi-static feedback (§4.2) with integral action by pole count and an optional online
@@ -26,6 +26,8 @@ use crate::thresholds::Thresholds;
 /// estimator. Each evaluation is the plain law with d̄̈ᶻ = −λ₁d̄̇ᶻ − λ₀d̄ᶻ − λ₋₁q̄ᶻ (and its
 /// derivatives), d̄⁽⁴⁾ˣʸ with −Λ̄₋₁q̄ˣʸ, δ̈ with −λ₋₁q_δ, and the force balance solved with the
 /// model r̈ = g + â + k̂ R e₃ ξ₁ (thrust f = mσ₁/k̂).
+///
+/// Generic over the scalar `T` ([`Real`]); [`IntegralQuasiStaticFeedback`] is the `f64` law.
 ///
 /// # Example
 /// ```
@@ -44,41 +46,40 @@ use crate::thresholds::Thresholds;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct IntegralQuasiStaticFeedback {
+pub struct IntegralQuasiStaticFeedbackOf<T: Real> {
     /// The plain law: model and thresholds (its gains are not used).
-    law: QuasiStaticFeedback,
+    law: QuasiStaticFeedbackOf<T>,
     gains: IntegralQuasiStaticGains,
-    augmentation: Augmentation,
-    along: [f64; 2],
-    along_integral: f64,
-    lateral: [Vector2<f64>; 4],
-    lateral_integral: Vector2<f64>,
-    twist: [f64; 2],
-    twist_integral: f64,
+    augmentation: Augmentation<T>,
+    along: [T; 2],
+    along_integral: T,
+    lateral: [Vector2<T>; 4],
+    lateral_integral: Vector2<T>,
+    twist: [T; 2],
+    twist_integral: T,
 }
 
-impl IntegralQuasiStaticFeedback {
+/// The integral quasi-static feedback in `f64`.
+pub type IntegralQuasiStaticFeedback = IntegralQuasiStaticFeedbackOf<f64>;
+
+impl<T: Real> IntegralQuasiStaticFeedbackOf<T> {
     /// The law for the model `params` with `gains`, no estimator, default [`AntiWindup`] and
     /// [`Thresholds`].
     #[must_use]
     pub fn new(params: RigidBodyParams, gains: IntegralQuasiStaticGains) -> Self {
         let l = gains.lateral();
+        let t = T::from_f64;
         let (lx, ly) = (l[0].feedback(), l[1].feedback());
         let mut law = Self {
-            law: QuasiStaticFeedback::new(params, QuasiStaticGains::default()),
+            law: QuasiStaticFeedbackOf::new(params, QuasiStaticGains::default()),
             gains,
-            augmentation: Augmentation {
-                position_bound: Vector3::zeros(),
-                twist_bound: 0.0,
-                estimator: None,
-                anti_windup: AntiWindup::default(),
-            },
-            along: gains.along().feedback(),
-            along_integral: gains.along().integral(),
-            lateral: core::array::from_fn(|i| Vector2::new(lx[i], ly[i])),
-            lateral_integral: Vector2::new(l[0].integral(), l[1].integral()),
-            twist: gains.twist().feedback(),
-            twist_integral: gains.twist().integral(),
+            augmentation: Augmentation::new(),
+            along: gains.along().feedback().map(t),
+            along_integral: t(gains.along().integral()),
+            lateral: core::array::from_fn(|i| Vector2::new(t(lx[i]), t(ly[i]))),
+            lateral_integral: Vector2::new(t(l[0].integral()), t(l[1].integral())),
+            twist: gains.twist().feedback().map(t),
+            twist_integral: t(gains.twist().integral()),
         };
         law.set_bounds();
         law
@@ -100,25 +101,26 @@ impl IntegralQuasiStaticFeedback {
         } else {
             0.0
         };
-        self.augmentation.position_bound = Vector3::new(lateral(0), lateral(1), along);
-        self.augmentation.twist_bound = if g.twist().has_integral() {
+        self.augmentation.position_bound =
+            Vector3::new(lateral(0), lateral(1), along).map(T::from_f64);
+        self.augmentation.twist_bound = T::from_f64(if g.twist().has_integral() {
             g.twist().integral_bound(a.angular_acceleration())
         } else {
             0.0
-        };
+        });
     }
 
     /// The same law with an online estimate.
     #[must_use]
     pub fn with_estimator(mut self, estimator: Estimator) -> Self {
-        self.augmentation.estimator = Some(estimator);
+        self.augmentation.set_estimator(estimator);
         self
     }
 
     /// The same law with other anti-windup limits.
     #[must_use]
     pub fn with_anti_windup(mut self, anti_windup: AntiWindup) -> Self {
-        self.augmentation.anti_windup = anti_windup;
+        self.augmentation.set_anti_windup(anti_windup);
         self.set_bounds();
         self
     }
@@ -130,9 +132,9 @@ impl IntegralQuasiStaticFeedback {
         self
     }
 
-    /// The controller's model of the vehicle.
+    /// The controller's model of the vehicle (in its scalar).
     #[must_use]
-    pub fn params(&self) -> &RigidBodyParams {
+    pub fn params(&self) -> &RigidBodyParamsOf<T> {
         self.law.params()
     }
 
@@ -161,57 +163,57 @@ impl IntegralQuasiStaticFeedback {
     }
 }
 
-struct Terms<'a> {
-    law: &'a IntegralQuasiStaticFeedback,
-    scale: f64,
-    gravity_world: Vector3<f64>,
-    position_integral: Vector3<f64>,
-    twist_integral: f64,
+struct Terms<'a, T: Real> {
+    law: &'a IntegralQuasiStaticFeedbackOf<T>,
+    scale: T,
+    gravity_world: Vector3<T>,
+    position_integral: Vector3<T>,
+    twist_integral: T,
 }
 
-impl QuasiStaticTerms for Terms<'_> {
+impl<T: Real> QuasiStaticTerms<T> for Terms<'_, T> {
     const AUGMENTED: bool = true;
     #[inline(always)]
-    fn thrust_scale(&self) -> f64 {
+    fn thrust_scale(&self) -> T {
         self.scale
     }
     #[inline(always)]
-    fn gravity_world(&self, _r: &ReferenceSample) -> Vector3<f64> {
+    fn gravity_world(&self, _r: &ReferenceSampleOf<T>) -> Vector3<T> {
         self.gravity_world
     }
     #[inline(always)]
-    fn along_feedback(&self) -> [f64; 2] {
+    fn along_feedback(&self) -> [T; 2] {
         self.law.along
     }
     #[inline(always)]
-    fn along_command(&self, d: f64, rate: f64) -> f64 {
+    fn along_command(&self, d: T, rate: T) -> T {
         let [l0, l1] = self.law.along;
         -(l0 * d + l1 * rate + self.law.along_integral * self.position_integral.z)
     }
     #[inline(always)]
-    fn along_integral(&self) -> f64 {
+    fn along_integral(&self) -> T {
         self.law.along_integral
     }
     #[inline(always)]
-    fn lateral(&self) -> &[Vector2<f64>; 4] {
+    fn lateral(&self) -> &[Vector2<T>; 4] {
         &self.law.lateral
     }
     #[inline(always)]
-    fn lateral_integral_term(&self) -> Vector2<f64> {
+    fn lateral_integral_term(&self) -> Vector2<T> {
         -self.law.lateral_integral.component_mul(&Vector2::new(
             self.position_integral.x,
             self.position_integral.y,
         ))
     }
     #[inline(always)]
-    fn twist_command(&self, delta: f64, rate: f64) -> f64 {
+    fn twist_command(&self, delta: T, rate: T) -> T {
         let [l0, l1] = self.law.twist;
         -(l0 * delta + l1 * rate + self.law.twist_integral * self.twist_integral)
     }
 }
 
-impl Controller for IntegralQuasiStaticFeedback {
-    type State = IntegralState;
+impl<T: Real> Controller<T> for IntegralQuasiStaticFeedbackOf<T> {
+    type State = IntegralStateOf<T>;
 
     fn singularity_margin_meaning(&self) -> &'static str {
         self.law.singularity_margin_meaning()
@@ -227,22 +229,27 @@ impl Controller for IntegralQuasiStaticFeedback {
         Some(Singularity::OrthogonalThrust)
     }
 
-    fn integral_report(&self, z: &IntegralState) -> Option<aerobat_core::IntegralReport> {
+    fn integral_report(&self, z: &IntegralStateOf<T>) -> Option<aerobat_core::IntegralReport> {
         Some(z.report(&self.augmentation))
     }
 
-    /// The consistent start ([`IntegralState::consistent`]).
-    fn initial_state(&self, _t: f64, x: &RigidBodyState, _r: &ReferenceSample) -> IntegralState {
-        IntegralState::consistent(x)
+    /// The consistent start ([`IntegralStateOf::consistent`]).
+    fn initial_state(
+        &self,
+        _t: T,
+        x: &RigidBodyStateOf<T>,
+        _r: &ReferenceSampleOf<T>,
+    ) -> IntegralStateOf<T> {
+        IntegralStateOf::consistent(x)
     }
 
     fn evaluate(
         &self,
-        _t: f64,
-        x: &RigidBodyState,
-        z: &IntegralState,
-        r: &ReferenceSample,
-    ) -> Result<ControlOutput<IntegralState>, ControlError> {
+        _t: T,
+        x: &RigidBodyStateOf<T>,
+        z: &IntegralStateOf<T>,
+        r: &ReferenceSampleOf<T>,
+    ) -> Result<ControlOutput<IntegralStateOf<T>, T>, ControlError> {
         if r.order < ReferenceOrder::Full {
             return Err(ControlError::ReferenceOrder {
                 needed: ReferenceOrder::Full,
@@ -250,7 +257,7 @@ impl Controller for IntegralQuasiStaticFeedback {
             });
         }
         check_finite(x, &z.to_array(), r)?;
-        let attitude = AttitudeError::new(x, r, self.law.thresholds().antipodal())?;
+        let attitude = AttitudeErrorOf::new(x, r, self.law.limits().antipodal)?;
         let frame = ErrorFrame {
             frame_from_world: r.world_from_reference.inverse(),
             world_from_frame: &r.world_from_reference,
@@ -278,12 +285,12 @@ impl Controller for IntegralQuasiStaticFeedback {
             thrust: s.wrench.thrust,
         };
         let rates = a.rates(z, x, &r.gravity_world, (scale, &disturbance), &solved);
-        if !aerobat_core::Tangent::is_finite(&rates) {
+        if !aerobat_core::Tangent::<T>::is_finite(&rates) {
             return Err(ControlError::NonFinite {
                 what: "controller state derivative",
             });
         }
-        let diagnostics = Diagnostics {
+        let diagnostics = DiagnosticsOf {
             tilt_angle: attitude.tilt_angle(),
             twist_angle: s.twist,
             thrust_axis_alignment: s.thrust_axis_z,

@@ -1,11 +1,12 @@
 //! The controller state that integral action and the estimator add ([`IntegralState`]), a
 //! vector space the simulator integrates like ξ, and its consistent start.
 
-use aerobat_core::{FiniteCheck, RigidBodyState, State, Tangent};
+use aerobat_core::{FiniteCheck, Real, RigidBodyStateOf, State, Tangent};
 use nalgebra::Vector3;
 
 /// The integral states and the estimator state of the integral laws (a vector space: its own
-/// tangent, used for the rates too).
+/// tangent, used for the rates too), in the law's scalar `T` ([`IntegralState`] is the `f64`
+/// one).
 ///
 /// # Example
 /// ```
@@ -22,29 +23,32 @@ use nalgebra::Vector3;
 /// assert_eq!(s.retract(&rate, 0.5).twist_integral, 1.0);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct IntegralState {
+pub struct IntegralStateOf<T: Real> {
     /// ∫d dt (dynamic feedback, world coordinates) or ∫d̄ dt (quasi-static feedback, reference
     /// coordinates), m·s.
-    pub position_integral: Vector3<f64>,
+    pub position_integral: Vector3<T>,
     /// ∫δ dt, rad·s.
-    pub twist_integral: f64,
+    pub twist_integral: T,
     /// The estimator's velocity v̂, world coordinates, m/s.
-    pub velocity_estimate_world: Vector3<f64>,
+    pub velocity_estimate_world: Vector3<T>,
     /// The thrust scale k̂ of r̈ = g + â + k̂ R e₃ ξ₁ (1: the model's mass is right).
-    pub thrust_scale: f64,
+    pub thrust_scale: T,
     /// The additive acceleration â, world coordinates, m/s².
-    pub disturbance_world: Vector3<f64>,
+    pub disturbance_world: Vector3<T>,
 }
 
-impl IntegralState {
+/// The integral and estimator state in `f64`.
+pub type IntegralState = IntegralStateOf<f64>;
+
+impl<T: Real> IntegralStateOf<T> {
     /// All zero (also the zero rate).
     #[must_use]
     pub fn zero() -> Self {
         Self {
             position_integral: Vector3::zeros(),
-            twist_integral: 0.0,
+            twist_integral: T::zero(),
             velocity_estimate_world: Vector3::zeros(),
-            thrust_scale: 0.0,
+            thrust_scale: T::zero(),
             disturbance_world: Vector3::zeros(),
         }
     }
@@ -53,17 +57,17 @@ impl IntegralState {
     /// With a plant that matches the model the estimator stays here (its innovation v − v̂ is
     /// zero), so the law stays the nominal one.
     #[must_use]
-    pub fn consistent(x: &RigidBodyState) -> Self {
+    pub fn consistent(x: &RigidBodyStateOf<T>) -> Self {
         Self {
             velocity_estimate_world: x.velocity_world,
-            thrust_scale: 1.0,
+            thrust_scale: T::one(),
             ..Self::zero()
         }
     }
 
     /// The 11 components in field order (∫d, ∫δ, v̂, k̂, â).
     #[must_use]
-    pub fn to_array(&self) -> [f64; 11] {
+    pub fn to_array(&self) -> [T; 11] {
         let (q, v, a) = (
             &self.position_integral,
             &self.velocity_estimate_world,
@@ -85,9 +89,9 @@ impl IntegralState {
     }
 }
 
-impl Tangent for IntegralState {
+impl<T: Real> Tangent<T> for IntegralStateOf<T> {
     #[inline]
-    fn scale(&mut self, a: f64) {
+    fn scale(&mut self, a: T) {
         self.position_integral *= a;
         self.twist_integral *= a;
         self.velocity_estimate_world *= a;
@@ -95,7 +99,7 @@ impl Tangent for IntegralState {
         self.disturbance_world *= a;
     }
     #[inline]
-    fn add_scaled(&mut self, a: f64, other: &Self) {
+    fn add_scaled(&mut self, a: T, other: &Self) {
         self.position_integral += other.position_integral * a;
         self.twist_integral += other.twist_integral * a;
         self.velocity_estimate_world += other.velocity_estimate_world * a;
@@ -112,16 +116,16 @@ impl Tangent for IntegralState {
     }
 }
 
-impl State for IntegralState {
+impl<T: Real> State<T> for IntegralStateOf<T> {
     type Tangent = Self;
     #[inline]
-    fn retract(&self, dx: &Self, h: f64) -> Self {
+    fn retract(&self, dx: &Self, h: T) -> Self {
         let mut next = *self;
         next.add_scaled(h, dx);
         next
     }
     #[inline]
     fn is_finite(&self) -> bool {
-        Tangent::is_finite(self)
+        Tangent::<T>::is_finite(self)
     }
 }

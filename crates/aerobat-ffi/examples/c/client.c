@@ -3,7 +3,11 @@
  * calling the Rust controller only through aerobat.h. The reference comes from a table that
  * aerobat wrote (examples/reference_table.rs), together with the Rust simulator's final
  * position error for the same setup; the client checks that its own final error agrees to
- * 1e-9 m. `cargo xtask ffi` builds the library and this program and runs it on every table.
+ * 1e-9 m. It then flies the same table with the single-precision controller (the `_f32`
+ * functions: the measured state and the reference rounded to float, the wrench widened for the
+ * double plant) and reports how far its final error is from the double Rust simulator's,
+ * checked against F32_AGREEMENT_M. `cargo xtask ffi` builds the library and this program and
+ * runs it on every table.
  *
  * Usage: client <table.bin>... */
 #include <math.h>
@@ -15,6 +19,9 @@
 
 #define SAMPLE_VALUES 50
 #define AGREEMENT_M 1e-9
+/* The float controller's final error against the double simulator: its floor of single
+ * precision (docs/embedded.md), with a margin. */
+#define F32_AGREEMENT_M 1e-4
 
 /* ---------- the plant: Σ on SO(3), RKMK4 (as aerobat-sim's integrator) ---------- */
 
@@ -183,9 +190,84 @@ static AerobatState measure(const Body *x) {
     return m;
 }
 
+static AerobatReferenceF32 sample_f32(const double *s) {
+    AerobatReference r = sample(s);
+    AerobatReferenceF32 f;
+    f.t = (float)r.t;
+    for (int i = 0; i < 7; i++)
+        for (int j = 0; j < 3; j++) f.position_derivatives[i][j] = (float)r.position_derivatives[i][j];
+    for (int i = 0; i < 9; i++) f.world_from_reference[i] = (float)r.world_from_reference[i];
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 3; j++) f.omega_derivatives[i][j] = (float)r.omega_derivatives[i][j];
+    for (int i = 0; i < 3; i++) {
+        f.specific_thrust[i] = (float)r.specific_thrust[i];
+        f.gravity_world[i] = (float)r.gravity_world[i];
+    }
+    f.order = r.order;
+    return f;
+}
+
+static AerobatStateF32 measure_f32(const Body *x) {
+    AerobatStateF32 m;
+    for (int i = 0; i < 3; i++) {
+        m.position_world[i] = (float)x->r[i];
+        m.velocity_world[i] = (float)x->v[i];
+        m.omega_body[i] = (float)x->w[i];
+    }
+    for (int i = 0; i < 9; i++) m.world_from_body[i] = (float)x->R[i];
+    return m;
+}
+
 /* ---------- the control task ---------- */
 
 static AerobatController controller; /* static memory, as firmware holds it */
+static AerobatControllerF32 controller_f32;
+
+/* The same flight with the float controller: returns 0 when its final error is within
+ * F32_AGREEMENT_M of the double Rust simulator's. */
+static int fly_f32(const char *path, const AerobatConfig *config, Vehicle vehicle, Body x,
+                   const double *rust_error, const double *samples, size_t n, float period) {
+    AerobatStatus s = aerobat_controller_create_f32(&controller_f32, config);
+    if (s != AEROBAT_STATUS_OK) {
+        fprintf(stderr, "client: create_f32: %s\n", aerobat_status_message(s));
+        return 1;
+    }
+    AerobatReferenceF32 r = sample_f32(samples);
+    AerobatStateF32 m = measure_f32(&x);
+    s = aerobat_controller_reset_f32(&controller_f32, &m, &r);
+    AerobatWrenchF32 u = {0};
+    AerobatDiagnosticsF32 d;
+    for (size_t k = 0; k < n && s == AEROBAT_STATUS_OK; k++) {
+        r = sample_f32(samples + SAMPLE_VALUES * k);
+        m = measure_f32(&x);
+        s = aerobat_controller_evaluate_f32(&controller_f32, &m, &r, &u, &d);
+        if (s != AEROBAT_STATUS_OK || k + 1 == n) break;
+        s = aerobat_controller_advance_f32(&controller_f32, period);
+        AerobatWrench held = {u.thrust, {u.torque_body[0], u.torque_body[1], u.torque_body[2]}};
+        double h = samples[SAMPLE_VALUES * (k + 1)] - samples[SAMPLE_VALUES * k];
+        x = rkmk4(&vehicle, &x, h, &held);
+    }
+    if (s != AEROBAT_STATUS_OK) {
+        fprintf(stderr, "client: %s (f32): %s at t = %g s\n", path, aerobat_status_message(s),
+                (double)r.t);
+        return 1;
+    }
+    const double *last = samples + SAMPLE_VALUES * (n - 1);
+    double diff = 0.0, err = 0.0;
+    for (int i = 0; i < 3; i++) {
+        double e = x.r[i] - last[1 + i];
+        err += e * e;
+        diff = fmax(diff, fabs(e - rust_error[i]));
+    }
+    printf("client: %-40s float controller: final |d| %.6e m, |d_C,f32 - d_Rust,f64| %.3e m\n",
+           path, sqrt(err), diff);
+    if (!(diff <= F32_AGREEMENT_M)) {
+        fprintf(stderr, "client: %s: the float controller is %.3e m > %g m from the simulator\n",
+                path, diff, F32_AGREEMENT_M);
+        return 1;
+    }
+    return 0;
+}
 
 static int fly(const char *path) {
     size_t count;
@@ -225,6 +307,7 @@ static int fly(const char *path) {
     }
     AerobatReference r = sample(samples);
     memcpy(vehicle.gravity, r.gravity_world, sizeof vehicle.gravity);
+    const Body start = x;
     AerobatState m = measure(&x);
     s = aerobat_controller_reset(&controller, &m, &r);
 
@@ -255,13 +338,15 @@ static int fly(const char *path) {
     }
     printf("client: %-40s %zu ticks, final |d| %.6e m, |d_C - d_Rust| %.3e m\n", path, n, sqrt(err),
            diff);
-    free(table);
     if (!(diff <= AGREEMENT_M)) {
         fprintf(stderr, "client: %s: the C loop and the Rust simulator differ by %.3e m > %g m\n",
                 path, diff, AGREEMENT_M);
+        free(table);
         return 1;
     }
-    return 0;
+    int failed = fly_f32(path, &config, vehicle, start, rust_error, samples, n, (float)period);
+    free(table);
+    return failed;
 }
 
 int main(int argc, char **argv) {

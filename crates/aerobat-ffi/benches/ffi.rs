@@ -1,0 +1,248 @@
+//! Criterion benchmarks of one evaluation through the C ABI, as a C caller pays it: the C
+//! structs in, `aerobat_controller_evaluate` (the dynamic law in double) or
+//! `aerobat_controller_evaluate_f32` (the same law in float), the C structs out — the input
+//! checks (pointers, the creation tag, finiteness, both rotations), the conversion and the law.
+//! A pool of 256 instants along the paper's cycloid with the vehicle displaced from the
+//! reference (up to 0.3 m, 0.2 m/s, 0.3 rad of twist, 0.2 rad/s), cycled so that nothing is
+//! constant-folded; the controller is reset on the pool's first entry. Rows `ffi/evaluate/f64`,
+//! `ffi/evaluate/f32`, and the rate-loop output `ffi/evaluate_rates/f64`, `…/f32`.
+//!
+//! ```sh
+//! cargo bench -p aerobat-ffi --bench ffi
+//! ```
+
+// The C ABI is called as C calls it: through raw pointers to valid values.
+#![allow(unsafe_code)]
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use aerobat_core::{Reference, ReferenceSample, RigidBodyState};
+use aerobat_ffi::*;
+use aerobat_flat::{FlatReference, Heading, PaperCycloid};
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::Vector3;
+
+const POOL: usize = 256;
+
+fn row_major(m: &nalgebra::Matrix3<f64>) -> [f64; 9] {
+    core::array::from_fn(|k| m[(k / 3, k % 3)])
+}
+
+fn c_state(x: &RigidBodyState) -> AerobatState {
+    AerobatState {
+        position_world: x.position_world.into(),
+        velocity_world: x.velocity_world.into(),
+        world_from_body: row_major(x.world_from_body.matrix()),
+        omega_body: x.omega_body.into(),
+    }
+}
+
+fn c_reference(r: &ReferenceSample) -> AerobatReference {
+    AerobatReference {
+        t: r.t,
+        position_derivatives: r.position_derivatives.map(Into::into),
+        world_from_reference: row_major(r.world_from_reference.matrix()),
+        omega_derivatives: r.omega_derivatives.map(Into::into),
+        specific_thrust: r.specific_thrust,
+        gravity_world: r.gravity_world.into(),
+        order: AEROBAT_ORDER_SNAP,
+    }
+}
+
+fn narrow_state(x: &AerobatState) -> AerobatStateF32 {
+    AerobatStateF32 {
+        position_world: x.position_world.map(|v| v as f32),
+        velocity_world: x.velocity_world.map(|v| v as f32),
+        world_from_body: x.world_from_body.map(|v| v as f32),
+        omega_body: x.omega_body.map(|v| v as f32),
+    }
+}
+
+fn narrow_reference(r: &AerobatReference) -> AerobatReferenceF32 {
+    AerobatReferenceF32 {
+        t: r.t as f32,
+        position_derivatives: r.position_derivatives.map(|v| v.map(|v| v as f32)),
+        world_from_reference: r.world_from_reference.map(|v| v as f32),
+        omega_derivatives: r.omega_derivatives.map(|v| v.map(|v| v as f32)),
+        specific_thrust: r.specific_thrust.map(|v| v as f32),
+        gravity_world: r.gravity_world.map(|v| v as f32),
+        order: r.order,
+    }
+}
+
+fn pool() -> Vec<(AerobatState, AerobatReference)> {
+    let reference = FlatReference::new(
+        PaperCycloid::default(),
+        Heading::Velocity,
+        aerobat_core::standard_gravity(),
+    )
+    .expect("the paper's reference plans");
+    (0..POOL)
+        .map(|k| {
+            let s = k as f64;
+            let r = reference.sample(15.0 * s / POOL as f64).expect("regular");
+            let twist = aerobat_so3::rot_z(0.3 * (0.7 * s).sin());
+            let x = RigidBodyState::new(
+                r.position() + Vector3::new(0.3 * (0.3 * s).sin(), 0.2 * (0.5 * s).cos(), 0.1),
+                r.velocity() + Vector3::new(0.2 * (1.1 * s).sin(), 0.1, -0.1),
+                r.world_from_reference * twist,
+                twist.inverse() * r.omega_reference() + Vector3::new(0.2, -0.1, 0.1 * s.cos()),
+            );
+            (c_state(&x), c_reference(&r))
+        })
+        .collect()
+}
+
+fn bench_ffi(c: &mut Criterion) {
+    let pool = pool();
+    let single: Vec<_> = pool
+        .iter()
+        .map(|(x, r)| (narrow_state(x), narrow_reference(r)))
+        .collect();
+    let mut config = unsafe_default(AEROBAT_LAW_DYNAMIC);
+    config.mass = 0.8;
+    let mut double = Box::new(AerobatController {
+        storage: [0; AEROBAT_CONTROLLER_WORDS],
+    });
+    let mut float = Box::new(AerobatControllerF32 {
+        storage: [0; AEROBAT_CONTROLLER_F32_WORDS],
+    });
+    // SAFETY: valid pointers to live values.
+    unsafe {
+        assert_eq!(
+            aerobat_controller_create(&mut *double, &config),
+            AEROBAT_STATUS_OK
+        );
+        assert_eq!(
+            aerobat_controller_create_f32(&mut *float, &config),
+            AEROBAT_STATUS_OK
+        );
+        assert_eq!(
+            aerobat_controller_reset(&mut *double, &pool[0].0, &pool[0].1),
+            AEROBAT_STATUS_OK
+        );
+        assert_eq!(
+            aerobat_controller_reset_f32(&mut *float, &single[0].0, &single[0].1),
+            AEROBAT_STATUS_OK
+        );
+    }
+    let mut wrench = AerobatWrench::default();
+    let mut wrench_f32 = AerobatWrenchF32::default();
+    let mut rates = AerobatRateCommand::default();
+    let mut rates_f32 = AerobatRateCommandF32::default();
+    let null = core::ptr::null_mut();
+    // Every pool entry must be regular, or the benchmark would time the error path.
+    for (k, ((x, r), (xs, rs))) in pool.iter().zip(&single).enumerate() {
+        // SAFETY: as above.
+        unsafe {
+            assert_eq!(
+                aerobat_controller_evaluate(&mut *double, x, r, &mut wrench, null),
+                AEROBAT_STATUS_OK,
+                "entry {k}"
+            );
+            assert_eq!(
+                aerobat_controller_evaluate_f32(&mut *float, xs, rs, &mut wrench_f32, null),
+                AEROBAT_STATUS_OK,
+                "entry {k}"
+            );
+        }
+    }
+    let mut group = c.benchmark_group("ffi/evaluate");
+    let mut i = 0usize;
+    group.bench_function("f64", |b| {
+        b.iter(|| {
+            i = (i + 1) & (POOL - 1);
+            let (x, r) = &pool[i];
+            // SAFETY: as above.
+            unsafe {
+                aerobat_controller_evaluate(
+                    &mut *double,
+                    black_box(x),
+                    black_box(r),
+                    &mut wrench,
+                    null,
+                )
+            }
+        });
+    });
+    group.bench_function("f32", |b| {
+        b.iter(|| {
+            i = (i + 1) & (POOL - 1);
+            let (x, r) = &single[i];
+            // SAFETY: as above.
+            unsafe {
+                aerobat_controller_evaluate_f32(
+                    &mut *float,
+                    black_box(x),
+                    black_box(r),
+                    &mut wrench_f32,
+                    null,
+                )
+            }
+        });
+    });
+    group.finish();
+    let mut group = c.benchmark_group("ffi/evaluate_rates");
+    group.bench_function("f64", |b| {
+        b.iter(|| {
+            i = (i + 1) & (POOL - 1);
+            let (x, r) = &pool[i];
+            // SAFETY: as above.
+            unsafe {
+                aerobat_controller_evaluate_rates(
+                    &mut *double,
+                    black_box(x),
+                    black_box(r),
+                    &mut rates,
+                    null,
+                )
+            }
+        });
+    });
+    group.bench_function("f32", |b| {
+        b.iter(|| {
+            i = (i + 1) & (POOL - 1);
+            let (x, r) = &single[i];
+            // SAFETY: as above.
+            unsafe {
+                aerobat_controller_evaluate_rates_f32(
+                    &mut *float,
+                    black_box(x),
+                    black_box(r),
+                    &mut rates_f32,
+                    null,
+                )
+            }
+        });
+    });
+    group.finish();
+    black_box((wrench, wrench_f32, rates, rates_f32));
+}
+
+/// `aerobat_config_default(law)`.
+fn unsafe_default(law: u32) -> AerobatConfig {
+    let mut config = core::mem::MaybeUninit::<AerobatConfig>::uninit();
+    // SAFETY: a valid out-pointer; the call writes the whole struct on success.
+    unsafe {
+        assert_eq!(
+            aerobat_config_default(law, config.as_mut_ptr()),
+            AEROBAT_STATUS_OK
+        );
+        config.assume_init()
+    }
+}
+
+fn config() -> Criterion {
+    Criterion::default()
+        .sample_size(30)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(1))
+}
+
+criterion_group! {
+    name = benches;
+    config = config();
+    targets = bench_ffi
+}
+criterion_main!(benches);

@@ -1,0 +1,205 @@
+//! The rate-loop output in closed loop (`aerobat_tests::rate_loop::RateLoop`): the moving-frame
+//! laws flown through (thrust, ω_cmd, ω̇) and a first-order inner rate loop of time constant
+//! τ = 10…40 ms, continuous-time on the ideal plant (dt = 1e-3), on the paper's scenario and the
+//! loop. Two claims, printed for docs/verification.md:
+//!
+//! - with the ω̇ feed-forward the closed loop is the designed ODE to integrator precision for
+//!   every τ (ω_cmd and ω̇ are exactly the law's: a wrong ω̇, or a ω_cmd not integrated from it,
+//!   breaks this);
+//! - with the lag alone the deviation from the designed ODE grows with τ, about linearly (the
+//!   first-order perturbation τ·ω̇), and the flight still converges.
+//!
+//! ```sh
+//! cargo test -p aerobat-tests --test rate_loop -- --nocapture
+//! ```
+
+use aerobat_control::{DynamicFeedback, DynamicGains, Pole, QuasiStaticFeedback, QuasiStaticGains};
+use aerobat_core::{Controller, Reference, RigidBodyParams};
+use aerobat_plant::Quadrotor;
+use aerobat_sim::{SimConfig, Simulation, TraceRow};
+use aerobat_tests::rate_loop::RateLoop;
+use aerobat_tests::{
+    Scenario, designed_dynamic_error, designed_quasi_static_error, loop_scenario, paper_scenario,
+};
+use nalgebra::Vector3;
+
+const TIME_CONSTANTS: [f64; 4] = [0.010, 0.020, 0.030, 0.040];
+
+fn params() -> RigidBodyParams {
+    *Quadrotor::reference().params().rigid_body()
+}
+
+fn dynamic_gains() -> DynamicGains {
+    DynamicGains::from_poles(&[Pole::Real(-1.5); 4], &[Pole::Real(-1.5); 2]).expect("stable")
+}
+
+fn quasi_static_gains() -> QuasiStaticGains {
+    QuasiStaticGains::from_poles(
+        &[Pole::Real(-1.5); 2],
+        &[Pole::Real(-1.5); 4],
+        &[Pole::Real(-1.5); 2],
+    )
+    .expect("stable")
+}
+
+fn fly<C: Controller>(scenario: &Scenario, controller: C) -> Vec<TraceRow> {
+    let r0 = scenario.reference.sample(scenario.t0).expect("t0");
+    let x0 = scenario.initial_state(&r0);
+    let config = SimConfig::new(1e-3, scenario.duration).with_t0(scenario.t0);
+    let sim = Simulation::new(
+        Quadrotor::reference(),
+        controller,
+        &*scenario.reference,
+        x0,
+        config,
+    )
+    .expect("valid simulation");
+    let (rows, report) = sim.run_collect();
+    if let Err(e) = &report.result {
+        panic!("{}: run failed: {e}", scenario.name);
+    }
+    rows
+}
+
+/// What one flight through the rate loop gives: the max deviation from the designed ODE and
+/// the final position error, m.
+#[derive(Debug, Clone, Copy)]
+struct Outcome {
+    deviation: f64,
+    final_error: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Law {
+    Dynamic,
+    QuasiStatic,
+}
+
+fn outcome(scenario: &Scenario, law: Law, time_constant: f64, feed_forward: bool) -> Outcome {
+    let r0 = scenario.reference.sample(scenario.t0).expect("t0");
+    let x0 = scenario.initial_state(&r0);
+    let params = params();
+    let rows = match law {
+        Law::Dynamic => {
+            let law = DynamicFeedback::new(params, dynamic_gains());
+            let xi0 = law.initial_state(scenario.t0, &x0, &r0);
+            let rows = fly(
+                scenario,
+                RateLoop {
+                    law,
+                    params,
+                    time_constant,
+                    feed_forward,
+                },
+            );
+            let deviation = rows
+                .iter()
+                .map(|row| {
+                    let d = designed_dynamic_error(
+                        &dynamic_gains(),
+                        &x0,
+                        &xi0,
+                        &r0,
+                        row.t - scenario.t0,
+                    );
+                    (row.position_error_world - d).amax()
+                })
+                .fold(0.0, f64::max);
+            return Outcome {
+                deviation,
+                final_error: rows.last().expect("rows").position_error_world.norm(),
+            };
+        }
+        Law::QuasiStatic => fly(
+            scenario,
+            RateLoop {
+                law: QuasiStaticFeedback::new(params, quasi_static_gains()),
+                params,
+                time_constant,
+                feed_forward,
+            },
+        ),
+    };
+    let deviation = rows
+        .iter()
+        .map(|row| {
+            let d =
+                designed_quasi_static_error(&quasi_static_gains(), &x0, &r0, row.t - scenario.t0);
+            (row.position_error_reference - d).amax()
+        })
+        .fold(0.0, f64::max);
+    Outcome {
+        deviation,
+        final_error: rows.last().expect("rows").position_error_world.norm(),
+    }
+}
+
+fn check(scenario: &Scenario, law: Law) {
+    let label = format!("{law:?}/{}", scenario.name);
+    let mut lagged = Vec::new();
+    for tau in TIME_CONSTANTS {
+        let with = outcome(scenario, law, tau, true);
+        let without = outcome(scenario, law, tau, false);
+        println!(
+            "{label} tau = {:.0} ms: with feed-forward max |d - d_ODE| {:.2e} m; lag only {:.2e} m, final |d| {:.2e} m",
+            tau * 1e3,
+            with.deviation,
+            without.deviation,
+            without.final_error
+        );
+        assert!(
+            with.deviation <= 1e-6,
+            "{label} tau = {tau}: with the feed-forward the loop is not the designed ODE ({:e} m)",
+            with.deviation
+        );
+        assert!(
+            without.deviation > 10.0 * with.deviation,
+            "{label} tau = {tau}: the lag changes nothing ({:e} m): is the rate loop in the loop?",
+            without.deviation
+        );
+        assert!(
+            without.final_error <= 1e-2,
+            "{label} tau = {tau}: did not converge (final |d| {:e} m)",
+            without.final_error
+        );
+        lagged.push(without.deviation);
+    }
+    for (pair, taus) in lagged.windows(2).zip(TIME_CONSTANTS.windows(2)) {
+        let ratio = pair[1] / pair[0];
+        let expected = taus[1] / taus[0];
+        assert!(
+            ratio > 1.0 && (ratio / expected - 1.0).abs() <= 0.35,
+            "{label}: deviation {:e} → {:e} m from tau {} → {} s: not ≈ proportional to tau",
+            pair[0],
+            pair[1],
+            taus[0],
+            taus[1]
+        );
+    }
+}
+
+#[test]
+fn the_dynamic_law_through_a_rate_loop_on_the_paper_scenario() {
+    check(&paper_scenario(), Law::Dynamic);
+}
+
+#[test]
+fn the_dynamic_law_through_a_rate_loop_on_the_loop() {
+    check(
+        &loop_scenario(Vector3::new(0.3, -0.2, 0.2), 0.5),
+        Law::Dynamic,
+    );
+}
+
+#[test]
+fn the_quasi_static_law_through_a_rate_loop_on_the_paper_scenario() {
+    check(&paper_scenario(), Law::QuasiStatic);
+}
+
+#[test]
+fn the_quasi_static_law_through_a_rate_loop_on_the_loop() {
+    check(
+        &loop_scenario(Vector3::new(0.3, -0.2, 0.2), 0.5),
+        Law::QuasiStatic,
+    );
+}
