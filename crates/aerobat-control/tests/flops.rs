@@ -326,6 +326,17 @@ fn operations_per_evaluation_of_each_moving_frame_law() {
         assert_eq!(c.transcendental, 2, "{c:?}");
         assert!(c.div >= 2 && c.sqrt == 1, "{c:?}");
     }
+    // The counts docs/embedded.md quotes (a change of the laws' work changes them: update both).
+    assert_eq!(
+        [
+            dynamic,
+            quasi_static,
+            integral_dynamic,
+            integral_quasi_static
+        ]
+        .map(|c| c.flops()),
+        [401, 791, 450, 842]
+    );
     // The quasi-static law solves more (the transport of the error jet), and the options add
     // to each law.
     assert!(quasi_static.flops() > dynamic.flops());

@@ -44,6 +44,13 @@
 // `AEROBAT_CONTROLLER_SIZE` in 8-byte words (the storage array's length).
 #define AEROBAT_CONTROLLER_WORDS 288
 
+// Bytes of single-precision controller memory (`AerobatControllerF32`); aligned to
+// `AEROBAT_CONTROLLER_ALIGN`.
+#define AEROBAT_CONTROLLER_F32_SIZE 1856
+
+// `AEROBAT_CONTROLLER_F32_SIZE` in 8-byte words.
+#define AEROBAT_CONTROLLER_F32_WORDS 232
+
 // A status code: `AEROBAT_STATUS_OK` or why a call failed (`aerobat_status_message` names it).
 typedef int32_t AerobatStatus;
 
@@ -197,6 +204,87 @@ typedef struct AerobatRateCommand {
   double omega_dot_body[3];
 } AerobatRateCommand;
 
+// Storage for one single-precision controller (the law computes in `float`), owned by the
+// caller and initialized by `aerobat_controller_create_f32`. Its contents are private.
+typedef struct AerobatControllerF32 {
+  // Opaque.
+  uint64_t storage[AEROBAT_CONTROLLER_F32_WORDS];
+} AerobatControllerF32;
+
+// `AerobatState` in `float`.
+typedef struct AerobatStateF32 {
+  // r, world coordinates, m.
+  float position_world[3];
+  // ṙ, world coordinates, m/s.
+  float velocity_world[3];
+  // R (body → world), row-major; |RᵀR − I| ≤ 1e-5 per entry.
+  float world_from_body[9];
+  // ω = vee(RᵀṘ), body coordinates, rad/s.
+  float omega_body[3];
+} AerobatStateF32;
+
+// `AerobatReference` in `float`.
+typedef struct AerobatReferenceF32 {
+  // Time, s.
+  float t;
+  // r_R, ṙ_R, …, r_R⁽⁶⁾, world coordinates (m, m/s, …, m/s⁶); above `order`, zero.
+  float position_derivatives[7][3];
+  // R_R (reference → world), row-major; |R_RᵀR_R − I| ≤ 1e-5 per entry.
+  float world_from_reference[9];
+  // ω̄_R and its first three derivatives, reference coordinates; above `order`, zero.
+  float omega_derivatives[4][3];
+  // f_R/m = ‖r̈_R − g‖ and its first two derivatives (m/s², m/s³, m/s⁴).
+  float specific_thrust[3];
+  // The gravity vector, world coordinates, m/s².
+  float gravity_world[3];
+  // `AEROBAT_ORDER_SNAP` or `AEROBAT_ORDER_FULL`.
+  uint32_t order;
+} AerobatReferenceF32;
+
+// `AerobatWrench` in `float`.
+typedef struct AerobatWrenchF32 {
+  // Collective thrust along body z, N.
+  float thrust;
+  // Torque, body coordinates, N·m.
+  float torque_body[3];
+} AerobatWrenchF32;
+
+// `AerobatDiagnostics` in `float`.
+typedef struct AerobatDiagnosticsF32 {
+  // Tilt error α ∈ [0, π], rad.
+  float tilt_angle;
+  // Twist error δ ∈ (−π, π], rad.
+  float twist_angle;
+  // D_zᶻ = ⟨ē_z, e_z⟩.
+  float thrust_axis_alignment;
+  // The specific thrust the law uses, m/s² (signed).
+  float free_fall_margin;
+  // Distance to the law's singular set (1 + D_zᶻ dynamic, D_zᶻ quasi-static).
+  float singularity_margin;
+  // d̄ = R_Rᵀ (r − r_R), reference coordinates, m.
+  float position_error_reference[3];
+  // On an `AEROBAT_STATUS_SINGULAR_*` status: the margin of the singular set met; NaN
+  // otherwise.
+  float error_margin;
+} AerobatDiagnosticsF32;
+
+// `AerobatAllocation` in `float` (factored in double by `aerobat_allocation_create_f32`).
+typedef struct AerobatAllocationF32 {
+  // A⁻¹, row-major: rotor forces (N) from (thrust N, τₓ, τ_y, τ_z N·m).
+  float rotor_from_wrench[16];
+} AerobatAllocationF32;
+
+// `AerobatRateCommand` in `float`.
+typedef struct AerobatRateCommandF32 {
+  // Collective thrust along body z, N.
+  float thrust;
+  // ω_cmd, body coordinates, rad/s (started at the measured ω by
+  // `aerobat_controller_reset_f32`).
+  float omega_body[3];
+  // The feed-forward ω̇, body coordinates, rad/s².
+  float omega_dot_body[3];
+} AerobatRateCommandF32;
+
 // The call succeeded.
 #define AEROBAT_STATUS_OK 0
 
@@ -345,6 +433,74 @@ AerobatStatus aerobat_controller_advance(struct AerobatController *controller, d
 AerobatStatus aerobat_allocation_create(const double *wrench_from_rotor,
                                         struct AerobatAllocation *allocation,
                                         double *margin);
+
+// As `aerobat_controller_create`, for a single-precision controller: the law is designed in
+// double from `config` (gains, thresholds, model) and rounded to float once; every evaluation
+// and advance afterwards computes in float.
+//
+// # Safety
+// `controller` is NULL or valid for writes; `config` is NULL or valid for reads.
+AerobatStatus aerobat_controller_create_f32(struct AerobatControllerF32 *controller,
+                                            const struct AerobatConfig *config);
+
+// As `aerobat_controller_reset`, in float.
+//
+// # Safety
+// `controller` is NULL or points to an `AerobatControllerF32`; `x` and `r` are NULL or valid
+// for reads.
+AerobatStatus aerobat_controller_reset_f32(struct AerobatControllerF32 *controller,
+                                           const struct AerobatStateF32 *x,
+                                           const struct AerobatReferenceF32 *r);
+
+// As `aerobat_controller_evaluate`, in float.
+//
+// # Safety
+// `controller` is NULL or points to an `AerobatControllerF32`; `x`, `r` are NULL or valid for
+// reads; `wrench`, `diagnostics` are NULL or valid for writes.
+AerobatStatus aerobat_controller_evaluate_f32(struct AerobatControllerF32 *controller,
+                                              const struct AerobatStateF32 *x,
+                                              const struct AerobatReferenceF32 *r,
+                                              struct AerobatWrenchF32 *wrench,
+                                              struct AerobatDiagnosticsF32 *diagnostics);
+
+// As `aerobat_controller_evaluate_rotors`, in float, through an allocation made by
+// `aerobat_allocation_create_f32`.
+//
+// # Safety
+// As `aerobat_controller_evaluate_f32`; `allocation` is NULL or valid for reads;
+// `rotor_forces` is NULL or valid for writes of 4 floats.
+AerobatStatus aerobat_controller_evaluate_rotors_f32(struct AerobatControllerF32 *controller,
+                                                     const struct AerobatStateF32 *x,
+                                                     const struct AerobatReferenceF32 *r,
+                                                     const struct AerobatAllocationF32 *allocation,
+                                                     float *rotor_forces,
+                                                     struct AerobatDiagnosticsF32 *diagnostics);
+
+// As `aerobat_controller_evaluate_rates`, in float.
+//
+// # Safety
+// As `aerobat_controller_evaluate_f32`; `command` is NULL or valid for writes.
+AerobatStatus aerobat_controller_evaluate_rates_f32(struct AerobatControllerF32 *controller,
+                                                    const struct AerobatStateF32 *x,
+                                                    const struct AerobatReferenceF32 *r,
+                                                    struct AerobatRateCommandF32 *command,
+                                                    struct AerobatDiagnosticsF32 *diagnostics);
+
+// As `aerobat_controller_advance`, in float.
+//
+// # Safety
+// `controller` is NULL or points to an `AerobatControllerF32`.
+AerobatStatus aerobat_controller_advance_f32(struct AerobatControllerF32 *controller, float period);
+
+// As `aerobat_allocation_create` for the float controller: `wrench_from_rotor` (row-major
+// 4 × 4 floats) is factored in double and its inverse rounded to float.
+//
+// # Safety
+// `wrench_from_rotor` is NULL or valid for reads of 16 floats; `allocation` and `margin` are
+// NULL or valid for writes.
+AerobatStatus aerobat_allocation_create_f32(const float *wrench_from_rotor,
+                                            struct AerobatAllocationF32 *allocation,
+                                            float *margin);
 
 // A static, NUL-terminated English description of `status`.
 const char *aerobat_status_message(AerobatStatus status);
