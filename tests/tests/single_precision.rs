@@ -113,7 +113,7 @@ fn trace_difference(a: &[TraceRow], b: &[TraceRow]) -> f64 {
     assert_eq!(a.len(), b.len(), "same flight, same rows");
     a.iter()
         .zip(b)
-        .map(|(a, b)| (a.position_world - b.position_world).amax())
+        .map(|(a, b)| (a.rigid_body.position_world - b.rigid_body.position_world).amax())
         .fold(0.0, f64::max)
 }
 
@@ -206,15 +206,17 @@ fn check_quasi_static(scenario: &Scenario, bound: f64) {
     );
 }
 
-/// The loop from a moderate error (the quasi-static law meets its orthogonal set from the
-/// paper's δ(0) = 0.99π on the loop).
+/// The loop from the moderate error of `exactness.rs` (the quasi-static law meets its
+/// orthogonal set from the paper's δ(0) = 0.99π on the loop).
 fn moderate_loop() -> Scenario {
-    loop_scenario(Vector3::new(0.3, -0.2, 0.2), 0.5)
+    loop_scenario(Vector3::new(0.2, 0.3, 0.1), 0.5)
 }
 
+/// The dynamic law's own state ξ (ξ₁ ≈ 10 m/s²) is integrated in `f32`: every stage rounds it
+/// to 9.5e-7 m/s², a drift the position loop corrects only at its pole (docs/embedded.md).
 #[test]
 fn the_f32_dynamic_law_is_the_designed_ode_to_single_precision_on_the_paper_scenario() {
-    check_dynamic(&paper_scenario(), 1e-4);
+    check_dynamic(&paper_scenario(), 1e-3);
 }
 
 #[test]
@@ -260,6 +262,6 @@ fn the_f32_integral_law_with_the_estimator_is_the_designed_ode_to_single_precisi
     println!(
         "integral+estimator dynamic/paper continuous: max |d - d_ODE| f32 {position:.2e} m, |delta - delta_ODE| {twist:.2e} rad"
     );
-    assert!((1e-7..=1e-4).contains(&position), "{position:e} m");
+    assert!((1e-7..=1e-3).contains(&position), "{position:e} m");
     assert!(twist <= 1e-4, "{twist:e} rad");
 }

@@ -93,6 +93,8 @@ macro_rules! binary {
     ($trait:ident, $method:ident, $assign:ident, $assign_method:ident, $op:tt, $field:ident) => {
         impl $trait for Counted {
             type Output = Self;
+            // The `+=` is the counter's, not the operation's.
+            #[allow(clippy::suspicious_arithmetic_impl)]
             fn $method(self, other: Self) -> Self {
                 count(|c| c.$field += 1);
                 Self(self.0 $op other.0)

@@ -131,7 +131,8 @@ fn bench_ffi(c: &mut Criterion) {
     let mut wrench_f32 = AerobatWrenchF32::default();
     let mut rates = AerobatRateCommand::default();
     let mut rates_f32 = AerobatRateCommandF32::default();
-    let null = core::ptr::null_mut();
+    let null: *mut AerobatDiagnostics = core::ptr::null_mut();
+    let null_f32: *mut AerobatDiagnosticsF32 = core::ptr::null_mut();
     // Every pool entry must be regular, or the benchmark would time the error path.
     for (k, ((x, r), (xs, rs))) in pool.iter().zip(&single).enumerate() {
         // SAFETY: as above.
@@ -142,7 +143,7 @@ fn bench_ffi(c: &mut Criterion) {
                 "entry {k}"
             );
             assert_eq!(
-                aerobat_controller_evaluate_f32(&mut *float, xs, rs, &mut wrench_f32, null),
+                aerobat_controller_evaluate_f32(&mut *float, xs, rs, &mut wrench_f32, null_f32),
                 AEROBAT_STATUS_OK,
                 "entry {k}"
             );
@@ -177,7 +178,7 @@ fn bench_ffi(c: &mut Criterion) {
                     black_box(x),
                     black_box(r),
                     &mut wrench_f32,
-                    null,
+                    null_f32,
                 )
             }
         });
@@ -211,7 +212,7 @@ fn bench_ffi(c: &mut Criterion) {
                     black_box(x),
                     black_box(r),
                     &mut rates_f32,
-                    null,
+                    null_f32,
                 )
             }
         });

@@ -18,12 +18,14 @@ static int failures = 0;
 #define PAINT_BYTE 0xA5
 
 __attribute__((noinline)) static void paint(void) {
-    volatile unsigned char s[PAINT_BYTES];
-    for (size_t i = 0; i < PAINT_BYTES; i++) s[i] = PAINT_BYTE;
+    unsigned char s[PAINT_BYTES];
+    memset(s, PAINT_BYTE, sizeof s);
+    __asm__ volatile("" : : "r"(s) : "memory"); /* the pattern must be stored */
 }
 
 __attribute__((noinline)) static size_t painted_used(void) {
-    volatile unsigned char s[PAINT_BYTES];
+    unsigned char s[PAINT_BYTES];
+    __asm__ volatile("" : "=m"(s)); /* s holds what the stack holds: read it as it is */
     size_t intact = 0;
     while (intact < PAINT_BYTES && s[intact] == PAINT_BYTE) intact++;
     return PAINT_BYTES - intact;

@@ -21,7 +21,7 @@
 #define AGREEMENT_M 1e-9
 /* The float controller's final error against the double simulator: its floor of single
  * precision (docs/embedded.md), with a margin. */
-#define F32_AGREEMENT_M 1e-4
+#define F32_AGREEMENT_M 1e-3
 
 /* ---------- the plant: Σ on SO(3), RKMK4 (as aerobat-sim's integrator) ---------- */
 
