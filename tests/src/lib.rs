@@ -4,13 +4,18 @@
 //! (`exactness`), the scenarios and initial errors the tests fly and the one way they fly them —
 //! the real plant under the real simulator (`scenarios`), and a closed-form vertical loop
 //! (`loop_reference`). The closed-form synthetic reference and the seeded generators are
-//! `aerobat-testkit`'s, shared with the library crates' unit tests.
+//! `aerobat-testkit`'s, shared with the library crates' unit tests. Two wrappers fly a law
+//! differently: in `f32` on the `f64` plant (`single`) and through its rate-loop output and a
+//! first-order inner rate loop (`rate_loop`).
 
 mod designed;
 mod exactness;
 mod linear;
 mod loop_reference;
 mod scenarios;
+
+pub mod rate_loop;
+pub mod single;
 
 pub use designed::{
     designed_dynamic_error, designed_quasi_static_error, designed_quasi_static_integral_error,
