@@ -53,6 +53,19 @@ const RULES: &[Rule] = &[
         internal: &["aerobat-so3", "aerobat-core"],
         external_only: None,
     },
+    // The Python package: the library crates only, never the CLI crate `aerobat`.
+    Rule {
+        krate: "aerobat-py",
+        internal: &[
+            "aerobat-so3",
+            "aerobat-core",
+            "aerobat-flat",
+            "aerobat-control",
+            "aerobat-plant",
+            "aerobat-sim",
+        ],
+        external_only: None,
+    },
     Rule {
         krate: "aerobat",
         internal: &[
@@ -215,6 +228,12 @@ mod tests {
 
         let table_form = "[package]\nname = \"aerobat-so3\"\n[dependencies.aerobat-core]\npath = \"../aerobat-core\"\n";
         assert_eq!(check_manifest(table_form).expect("parses").len(), 1);
+
+        // The Python package may not reach the CLI crate.
+        let py_on_cli = "[package]\nname = \"aerobat-py\"\n[dependencies]\naerobat-control.workspace = true\naerobat = { workspace = true, features = [\"cli\"] }\n";
+        let v = check_manifest(py_on_cli).expect("parses");
+        assert_eq!(v.len(), 1, "{v:?}");
+        assert_eq!(v[0].dependency, "aerobat");
 
         let unknown = "[package]\nname = \"aerobat-new\"\n";
         assert!(check_manifest(unknown).is_err());

@@ -166,7 +166,7 @@ const STEPS: &[Step] = &[
 ];
 
 /// Every workspace member, each after the crates it depends on.
-const DOC_ORDER: [&str; 10] = [
+const DOC_ORDER: [&str; 11] = [
     "aerobat-so3",
     "aerobat-core",
     "aerobat-flat",
@@ -175,6 +175,7 @@ const DOC_ORDER: [&str; 10] = [
     "aerobat-sim",
     "aerobat",
     "aerobat-ffi",
+    "aerobat-py",
     "aerobat-tests",
     "xtask",
 ];

@@ -8,7 +8,7 @@
 //! Both enums and the visit are generated from one list (`laws!` below), so a new law is its own
 //! file, one line of that list and one arm of [`ControllerConfig::build`].
 
-use aerobat_core::{Controller, RigidBodyParams};
+use aerobat_core::{Controller, RigidBodyParams, State};
 
 use crate::baselines::IntegralLee;
 use crate::baselines::{
@@ -47,8 +47,14 @@ use crate::quasi_static::QuasiStaticFeedback;
 pub trait LawVisitor {
     /// What the visit returns.
     type Output;
-    /// Called with the concrete law.
-    fn visit<C: Controller + Copy + core::fmt::Debug>(self, law: C) -> Self::Output;
+    /// Called with the concrete law. Every law, its state and the state's tangent are plain
+    /// thread-safe data (`Send + Sync + 'static`), so a visitor may move them to other threads;
+    /// an implementation may leave those bounds off when it does not need them.
+    fn visit<C>(self, law: C) -> Self::Output
+    where
+        C: Controller + Copy + core::fmt::Debug + Send + Sync + 'static,
+        C::State: Send + Sync,
+        <C::State as State>::Tangent: Send + Sync;
 }
 
 /// Generates [`ControllerKind`], [`Law`] and the dispatch [`Law::visit`] from one list.

@@ -18,7 +18,9 @@
 //!
 //!    Without a trajectory, [`FlatOutputs`] / [`sample_from_flat_outputs`] apply the same map to
 //!    one instant's flat outputs (position derivatives and yaw with its derivatives), for a
-//!    controller fed by a trajectory generator of the user's own.
+//!    controller fed by a trajectory generator of the user's own; [`YawReference`] pairs a
+//!    trajectory with a [`YawTrajectory`] ψ(t) through the same map (the (position, yaw)
+//!    reference of other simulators).
 //! 4. [`scan`] checks a planned reference over an interval: minimum thrust, body rates, angular
 //!    accelerations, rotor forces, heading margin, and the first failure.
 //!
@@ -91,6 +93,7 @@ mod piecewise;
 mod primitives;
 mod time_scaling;
 mod trajectory;
+mod yaw;
 
 pub use feasibility::{
     Extremum, FeasibilityReport, RotorEnvelope, RotorExtremum, RotorReport, scan,
@@ -106,6 +109,7 @@ pub use piecewise::{Extrapolation, PiecewisePolynomial};
 pub use primitives::{BarrelRoll, Circle, FigureEight, Line, PaperCycloid};
 pub use time_scaling::{TimeMap, TimeScaled};
 pub use trajectory::{DynTrajectory, Hover, PositionJet, PositionTrajectory};
+pub use yaw::{YawJet, YawReference, YawTrajectory};
 
 /// Why a trajectory, a heading strategy or a scan could not be planned.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
