@@ -142,11 +142,17 @@ trait Lanes: Send + Sync {
     fn reset_batch(&mut self);
 }
 
+/// One lane's controller state and the evaluation its next hold update holds.
+type Lane<C> = (
+    <C as Law_>::State,
+    Option<ControlOutput<<C as Law_>::State>>,
+);
+
 struct Slots<C: Law_> {
     law: C,
     state: Option<C::State>,
     pending: Option<ControlOutput<C::State>>,
-    batch: Option<Vec<(C::State, Option<ControlOutput<C::State>>)>>,
+    batch: Option<Vec<Lane<C>>>,
 }
 
 impl<C> Lanes for Slots<C>
@@ -526,7 +532,7 @@ impl Controller {
         let mut out = vec![Evaluation::default(); n];
         let lanes = &mut self.lanes;
         let mixer = &self.mixer;
-        py.detach(|| lanes.evaluate_batch(&inputs, mixer, &mut out))
+        py.detach(|| crate::pool::install(|| lanes.evaluate_batch(&inputs, mixer, &mut out)))
             .map_err(|(i, e)| match e {
                 BatchError::Control(e) => errors::control(&e, Some(i)),
                 BatchError::State(m) => errors::input(&m.key, m.message),
@@ -538,7 +544,7 @@ impl Controller {
     fn advance_batch(&mut self, py: Python<'_>, h: f64) -> PyResult<()> {
         let h = finite_hold(h)?;
         let lanes = &mut self.lanes;
-        py.detach(|| lanes.advance_batch(h))
+        py.detach(|| crate::pool::install(|| lanes.advance_batch(h)))
             .map_err(|AdvanceError::NotEvaluated| not_evaluated(true))
     }
 

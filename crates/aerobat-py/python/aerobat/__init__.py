@@ -7,7 +7,13 @@ coordinates, quaternions (w, x, y, z). A rigid-body state is a flat array of 13 
 (position, velocity, quaternion, omega_body) or 18 (a row-major rotation matrix instead of the
 quaternion); :func:`state` builds one.
 
-``aerobat.rotorpy.MovingFrameController`` flies the laws inside RotorPy's simulator.
+    >>> import aerobat
+    >>> flight = aerobat.fly("paper")
+    >>> flight.summary["status"]
+    'completed'
+
+``aerobat.rotorpy.MovingFrameController`` flies the laws inside RotorPy's simulator;
+:func:`campaign` shards a Monte Carlo campaign over any ``concurrent.futures.Executor``.
 """
 
 import numpy as _np
@@ -25,6 +31,7 @@ from ._aerobat import (
     Yaw,
     __version__,
 )
+from ._flight import Campaign, Flight, campaign, fly
 from ._errors import (
     AerobatError,
     ControlError,
@@ -38,6 +45,10 @@ from ._errors import (
 
 __all__ = [
     "AerobatError",
+    "Campaign",
+    "Flight",
+    "campaign",
+    "fly",
     "Command",
     "CommandBatch",
     "ControlError",

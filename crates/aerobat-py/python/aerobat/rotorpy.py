@@ -29,15 +29,15 @@ from ._errors import InputError
 #: Hummingbird) with their motor lag and aerodynamics on (docs/verification.md, "RotorPy").
 DEFAULT_OPTIONS = {
     "dynamic": {
-        "position_poles": [-2.0, -2.5, -3.0, -3.5, -4.0],
-        "delta_poles": [-6.0, -7.0, -8.0],
-        "estimator": {"kind": "both", "poles": [-4.0, -4.0]},
+        "position_poles": [-8.0] * 5,
+        "delta_poles": [-16.0] * 3,
+        "estimator": {"kind": "both", "poles": [-10.0, -10.0]},
     },
     "quasi-static": {
-        "along_poles": [-3.0, -3.5, -4.0],
-        "lateral_poles": [-2.0, -2.5, -3.0, -3.5, -4.0],
-        "delta_poles": [-6.0, -7.0, -8.0],
-        "estimator": {"kind": "both", "poles": [-4.0, -4.0]},
+        "along_poles": [-8.0] * 3,
+        "lateral_poles": [-8.0] * 5,
+        "delta_poles": [-16.0] * 3,
+        "estimator": {"kind": "both", "poles": [-10.0, -10.0]},
     },
 }
 
@@ -144,8 +144,10 @@ class MovingFrameController:
     the snap and ψ̈, so the adapter gives it r⁽⁵⁾ = r⁽⁶⁾ = 0 and ψ⁽³⁾ = ψ⁽⁴⁾ = 0.
     """
 
-    def __init__(self, quad_params, law="dynamic", **poles_and_options):
+    def __init__(self, quad_params, law="dynamic", motor_lag_compensation=True, **poles_and_options):
         self.vehicle = vehicle_from_rotorpy(quad_params)
+        self.motor_time_constant = float(quad_params.get("tau_m", 0.0)) if motor_lag_compensation else 0.0
+        self._speeds_last = None
         options = dict(DEFAULT_OPTIONS.get(law, {}))
         options.update(poles_and_options)
         options = {k: v for k, v in options.items() if v is not None}
@@ -171,10 +173,13 @@ class MovingFrameController:
         t = float(t)
         if not math.isfinite(t):
             raise InputError(f"t: {t} is not finite")
+        elapsed = None
         if self._t_last is None or t < self._t_last:
             self.controller.reset()
+            self._speeds_last = None
         elif t > self._t_last:
-            self.controller.advance(t - self._t_last)
+            elapsed = t - self._t_last
+            self.controller.advance(elapsed)
         x = self._state
         try:
             q = state["q"]
@@ -202,11 +207,19 @@ class MovingFrameController:
         torque = command.torque_body
         forces = command.rotor_forces
         speeds = np.sqrt(np.maximum(forces, 0.0) / self._k_eta)
+        commanded = speeds
+        if self.motor_time_constant > 0.0:
+            # RotorPy's motors follow their command with a first-order lag, tau ω' = u − ω: the
+            # command u = ω_d + tau·ω_d' (ω_d' by the difference over the last step) makes the
+            # rotor speeds follow the law's ω_d instead of lagging behind it.
+            if elapsed is not None and self._speeds_last is not None:
+                commanded = speeds + self.motor_time_constant * (speeds - self._speeds_last) / elapsed
+            self._speeds_last = speeds
         reference_attitude = sample.world_from_reference
         omega = x[10:13]
         return {
-            "cmd_motor_speeds": speeds,
-            "cmd_motor_thrusts": forces,
+            "cmd_motor_speeds": commanded,
+            "cmd_motor_thrusts": self._k_eta * commanded**2,
             "cmd_thrust": thrust,
             "cmd_moment": torque,
             "cmd_w": omega + self._inertia_inverse @ torque / self._k_w,
