@@ -160,6 +160,14 @@ fn failure<'py>(py: Python<'py>, error: &SimError) -> PyResult<Bound<'py, PyDict
     Ok(d)
 }
 
+/// What `_fly` returns: the trace columns as {name: array}, the summary dict, the failure dict
+/// or None.
+type FlyResult<'py> = (
+    Bound<'py, PyDict>,
+    Bound<'py, PyAny>,
+    Option<Bound<'py, PyDict>>,
+);
+
 /// Flies `scenario`: (trace columns as {name: array}, summary dict, failure dict or None).
 #[pyfunction]
 #[pyo3(signature = (scenario, controller=None, dt=None, duration=None))]
@@ -169,11 +177,7 @@ pub(crate) fn _fly<'py>(
     controller: Option<&str>,
     dt: Option<f64>,
     duration: Option<f64>,
-) -> PyResult<(
-    Bound<'py, PyDict>,
-    Bound<'py, PyAny>,
-    Option<Bound<'py, PyDict>>,
-)> {
+) -> PyResult<FlyResult<'py>> {
     let scenario = scenario_from(scenario)?;
     let overrides = overrides(controller, dt, duration)?;
     let prepared = Prepared::new(scenario, overrides).map_err(|e| scenario_error(&e))?;

@@ -22,7 +22,10 @@ def cli():
         candidate = ROOT / "target" / profile / "aerobat"
         if candidate.is_file():
             return str(candidate)
-    pytest.skip("no aerobat CLI binary: build it (cargo build -p aerobat) or set AEROBAT_CLI")
+    message = "no aerobat CLI binary: build it (cargo build -p aerobat) or set AEROBAT_CLI"
+    if os.environ.get("CI"):
+        pytest.fail(message)
+    pytest.skip(message)
 
 
 def read_csv(path):
