@@ -166,7 +166,7 @@ const STEPS: &[Step] = &[
 ];
 
 /// Every workspace member, each after the crates it depends on.
-const DOC_ORDER: [&str; 12] = [
+const DOC_ORDER: [&str; 13] = [
     "aerobat-so3",
     "aerobat-core",
     "aerobat-testkit",
