@@ -166,7 +166,7 @@ const STEPS: &[Step] = &[
 ];
 
 /// Every workspace member, each after the crates it depends on.
-const DOC_ORDER: [&str; 12] = [
+const DOC_ORDER: [&str; 13] = [
     "aerobat-so3",
     "aerobat-core",
     "aerobat-testkit",
@@ -177,6 +177,7 @@ const DOC_ORDER: [&str; 12] = [
     "aerobat-scenario",
     "aerobat",
     "aerobat-ffi",
+    "aerobat-py",
     "aerobat-tests",
     "xtask",
 ];
