@@ -232,7 +232,7 @@ fn falling_factorial(n: usize, k: usize) -> f64 {
 /// use aerobat_core::{Reference, standard_gravity};
 /// use aerobat_flat::{Circle, YawReference, YawTrajectory, nalgebra::Vector3};
 /// use approx::assert_relative_eq;
-/// let circle = Circle::horizontal(Vector3::new(0.0, 0.0, 1.0), 1.0, 4.0)?;
+/// let circle = Circle::horizontal(Vector3::new(0.0, 0.0, 1.0), 1.0, 1.0)?; // 1 m/s², 6° of tilt
 /// let reference = YawReference::new(circle, YawTrajectory::constant(0.5)?, standard_gravity())?;
 /// let sample = reference.sample(1.0)?;
 /// // ē_x lies in the plane of ē_z and h = (cos ψ, sin ψ, 0): ē_y ⟂ h.
