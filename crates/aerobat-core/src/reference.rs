@@ -72,7 +72,8 @@ pub struct ReferenceSampleOf<T: Real> {
     pub specific_thrust: [T; 3],
     /// The gravity vector the reference was planned for, world coordinates, m/s².
     pub gravity_world: Vector3<T>,
-    /// Which entries are meaningful (see [`ReferenceOrder`]); entries above it are zero.
+    /// Which entries are meaningful (see `ReferenceOrder`, not linked: the field is also shown on
+    /// the `ReferenceSample` alias pages of the crates that re-export it); entries above it are zero.
     pub order: ReferenceOrder,
 }
 

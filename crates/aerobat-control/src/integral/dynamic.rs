@@ -21,7 +21,7 @@ use crate::thresholds::Thresholds;
 /// The dynamic feedback (§4.1) with integral action by pole count and an optional online
 /// estimate of the thrust scale and/or an additive acceleration.
 ///
-/// Controller state (ξ, [`IntegralState`]): ξ̇₁ = ξ₂, ξ̇₂ = u as in [`DynamicFeedback`], q̇ = d
+/// Controller state (ξ, [`IntegralState`](crate::integral::IntegralState)): ξ̇₁ = ξ₂, ξ̇₂ = u as in [`DynamicFeedback`](crate::DynamicFeedback), q̇ = d
 /// (world axes with 5 poles), q̇_δ = δ (with 3 twist poles), and the estimator's observer
 /// ([`Estimator`]). Each evaluation is the plain law with σ = k̂ξ in place of ξ, g + â in place
 /// of g, and the commanded d⁽⁴⁾ = −Λ₃d⁽³⁾ − Λ₂d̈ − Λ₁ḋ − Λ₀d − Λ₋₁q, δ̈ = −λ₁δ̇ − λ₀δ − λ₋₁q_δ
@@ -241,7 +241,7 @@ impl<T: Real> Controller<T> for IntegralDynamicFeedbackOf<T> {
     }
 
     /// ξ(0) as the plain law, the integral state at its consistent start
-    /// ([`IntegralState::consistent`]).
+    /// ([`IntegralState::consistent`](crate::integral::IntegralStateOf::consistent)).
     fn initial_state(
         &self,
         t: T,

@@ -42,7 +42,7 @@ impl EstimatorKind {
 /// Linearized for a constant model error (k, a), the innovation obeys ë + L₁ė + L₀e = 0 along
 /// each estimated direction: the `poles` design s² + L₁s + L₀, independent of the thrust level
 /// (the 1/ξ₁ normalizes it). With a perfect model and the consistent start
-/// ([`IntegralState::consistent`]) e stays zero and so do k̂ − 1 and â.
+/// ([`IntegralState::consistent`](crate::integral::IntegralStateOf::consistent)) e stays zero and so do k̂ − 1 and â.
 ///
 /// # Example
 /// ```

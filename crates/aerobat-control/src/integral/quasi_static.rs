@@ -21,7 +21,7 @@ use crate::thresholds::Thresholds;
 /// The quasi-static feedback (§4.2) with integral action by pole count and an optional online
 /// estimate.
 ///
-/// Controller state [`IntegralState`]: q̄ = ∫d̄ (reference coordinates; the z component with 3
+/// Controller state [`IntegralState`](crate::integral::IntegralState): q̄ = ∫d̄ (reference coordinates; the z component with 3
 /// along-axis poles, x and y with 5 lateral poles), q_δ = ∫δ (3 twist poles) and the
 /// estimator. Each evaluation is the plain law with d̄̈ᶻ = −λ₁d̄̇ᶻ − λ₀d̄ᶻ − λ₋₁q̄ᶻ (and its
 /// derivatives), d̄⁽⁴⁾ˣʸ with −Λ̄₋₁q̄ˣʸ, δ̈ with −λ₋₁q_δ, and the force balance solved with the
