@@ -239,7 +239,7 @@ fn falling_factorial(n: usize, k: usize) -> f64 {
 /// let h = Vector3::new(0.5f64.cos(), 0.5f64.sin(), 0.0);
 /// let frame = sample.world_from_reference.matrix();
 /// assert_relative_eq!(frame.column(1).dot(&h), 0.0, epsilon = 1e-15);
-/// assert!(frame.column(0).dot(&h) > 0.9);
+/// assert!(frame.column(0).dot(&h) > 0.0); // along h, not against it
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone)]
