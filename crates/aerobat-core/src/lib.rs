@@ -13,6 +13,8 @@
 #[doc(no_inline)]
 pub use nalgebra;
 
+#[cfg(feature = "std")]
+pub mod config;
 mod controller;
 mod finite;
 mod plant;

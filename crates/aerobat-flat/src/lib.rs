@@ -82,6 +82,7 @@ pub use aerobat_core::{
 pub use nalgebra;
 
 mod bernstein;
+pub mod config;
 mod feasibility;
 mod flat;
 mod flat_outputs;
