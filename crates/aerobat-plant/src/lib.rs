@@ -25,15 +25,17 @@ pub use aerobat_core::{
 pub use nalgebra;
 
 mod allocation;
+pub mod config;
 mod mixer;
 mod quadrotor;
 mod wind;
 
 pub use allocation::{Allocation, Layout, RotorGeometry, Spin};
+pub use config::VehicleSpec;
 pub use mixer::{Mix, Mixer, RotorLimits, SaturationPolicy, SaturationStage};
 pub use quadrotor::{
     ExternalWrench, ExternalWrenchFn, IdealQuadrotor, LaggedQuadrotor, LaggedState, MotorLag,
-    Quadrotor, QuadrotorParams, VehicleSpec,
+    Quadrotor, QuadrotorParams,
 };
 pub use wind::{DrydenParams, Turbulence, Wind};
 

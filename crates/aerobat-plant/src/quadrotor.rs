@@ -17,11 +17,12 @@ use aerobat_core::{
     Actuation, Plant, PlantOutput, RigidBodyParams, RigidBodyState, RigidBodyTangent, Wrench,
     standard_gravity,
 };
-use nalgebra::{Matrix3, Vector3, Vector4};
+use nalgebra::{Vector3, Vector4};
 
 use crate::PlantError;
-use crate::allocation::{Allocation, Layout};
-use crate::mixer::{Mix, Mixer, RotorLimits, SaturationPolicy};
+use crate::allocation::Allocation;
+use crate::config::VehicleSpec;
+use crate::mixer::{Mix, Mixer, RotorLimits};
 use crate::wind::Wind;
 
 /// A force and torque applied to the vehicle from outside (tests, disturbances).
@@ -36,70 +37,6 @@ pub struct ExternalWrench {
 /// The external-wrench hook: a function of time (s) and rigid-body state. It is called at
 /// every derivative evaluation and must not allocate or panic.
 pub type ExternalWrenchFn = dyn Fn(f64, &RigidBodyState) -> ExternalWrench + Send + Sync;
-
-/// A plain description of a vehicle, as a scenario file gives it; [`QuadrotorParams::from_spec`]
-/// validates it. The default is the reference vehicle.
-///
-/// # Example
-/// ```
-/// use aerobat_plant::{QuadrotorParams, VehicleSpec};
-/// let spec = VehicleSpec { rotor_force_min: 0.0, rotor_force_max: 8.0, ..VehicleSpec::reference() };
-/// let params = QuadrotorParams::from_spec(&spec)?;
-/// assert_eq!(params.mixer().limits().max(), 8.0);
-/// # Ok::<(), aerobat_plant::PlantError>(())
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct VehicleSpec {
-    /// Mass m, kg.
-    pub mass: f64,
-    /// Inertia Θ in body coordinates (symmetric positive definite), kg·m².
-    pub inertia: Matrix3<f64>,
-    /// Rotor layout.
-    pub layout: Layout,
-    /// Arm length a (center of mass to rotor hub), m.
-    pub arm_length: f64,
-    /// Torque coefficient b (reaction torque per newton of rotor force), m.
-    pub torque_coefficient: f64,
-    /// F_min per rotor, N (−∞ for none).
-    pub rotor_force_min: f64,
-    /// F_max per rotor, N (+∞ for none).
-    pub rotor_force_max: f64,
-    /// What to give up when the rotors saturate.
-    pub saturation_policy: SaturationPolicy,
-    /// Linear body drag coefficients (d_x, d_y, d_z), kg/s.
-    pub body_drag: [f64; 3],
-}
-
-impl Default for VehicleSpec {
-    /// [`VehicleSpec::reference`].
-    fn default() -> Self {
-        Self::reference()
-    }
-}
-
-impl VehicleSpec {
-    /// The reference vehicle: m = 0.8 kg, Θ = diag(0.005, 0.005, 0.009) kg·m², "+" layout,
-    /// a = 0.17 m, b = 0.016 m, unlimited rotors, default policy, no drag.
-    ///
-    /// # Example
-    /// ```
-    /// assert_eq!(aerobat_plant::VehicleSpec::reference().mass, 0.8);
-    /// ```
-    #[must_use]
-    pub fn reference() -> Self {
-        Self {
-            mass: 0.8,
-            inertia: Matrix3::from_diagonal(&Vector3::new(0.005, 0.005, 0.009)),
-            layout: Layout::Plus,
-            arm_length: 0.17,
-            torque_coefficient: 0.016,
-            rotor_force_min: f64::NEG_INFINITY,
-            rotor_force_max: f64::INFINITY,
-            saturation_policy: SaturationPolicy::default(),
-            body_drag: [0.0; 3],
-        }
-    }
-}
 
 /// Validated vehicle parameters: mass properties, the mixer (allocation, rotor limits,
 /// saturation policy) and the linear body drag.
