@@ -1,6 +1,8 @@
 //! Simulation settings: time grid, integrator, continuous or sampled-data feedback, measurement
 //! noise, command delay, trace decimation and the settling threshold of the metrics — validated
-//! once, when a [`Simulation`](crate::Simulation) is built.
+//! once, when a [`Simulation`](crate::Simulation) is built. With the `serde` feature
+//! [`SimConfig`], [`NoiseConfig`] and [`Integrator`] deserialize (unknown keys refused; the
+//! integrator by name, `"rk4"` or `"euler"`), so a simulation can be configured from a file.
 
 use crate::error::SimError;
 use crate::integrator::Integrator;
@@ -11,10 +13,26 @@ pub(crate) const PERIOD_TOLERANCE: f64 = 1e-9;
 /// Largest number of integration steps one run may have.
 const MAX_STEPS: f64 = 1e12;
 
+/// The default integration step, s.
+pub const DEFAULT_DT: f64 = 1e-3;
+
+/// The longest command delay, in control periods.
+pub const MAX_COMMAND_DELAY_PERIODS: usize = 1000;
+
 /// Gaussian measurement noise added to the rigid-body state the controller sees (sampled-data
 /// mode only): independent N(0, σ²) on every component, drawn from a Xoshiro256++ generator
-/// seeded with `seed` (Box–Muller).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// seeded with `seed` (Box–Muller). The default is no noise; the file form has the four
+/// standard deviations (each default 0) and no seed, which the owner of the noise sets (a
+/// scenario's `simulation.seed`).
+///
+/// # Example
+/// ```
+/// let n = aerobat_sim::NoiseConfig { position_std: 0.01, ..Default::default() };
+/// assert_eq!((n.velocity_std, n.seed), (0.0, 0));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
 pub struct NoiseConfig {
     /// σ of each position component, world coordinates, m.
     pub position_std: f64,
@@ -26,6 +44,7 @@ pub struct NoiseConfig {
     /// σ of each component of the body angular velocity, rad/s.
     pub omega_std: f64,
     /// Seed of the noise generator.
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub seed: u64,
 }
 
@@ -88,32 +107,60 @@ impl NoiseConfig {
 /// assert_eq!(c.control_period, Some(4e-3));
 /// assert_eq!(c.decimation, 1);
 /// ```
+///
+/// With the `serde` feature it reads a table of these fields, `duration` required and the others
+/// defaulting as in [`SimConfig::new`] (`dt` to [`DEFAULT_DT`]); [`SimConfig::validate`] checks it.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct SimConfig {
     /// Initial time, s.
+    #[cfg_attr(feature = "serde", serde(default))]
     pub t0: f64,
     /// Integration step, s (> 0).
+    #[cfg_attr(feature = "serde", serde(default = "default_dt"))]
     pub dt: f64,
     /// Simulated duration, s (≥ 0).
     pub duration: f64,
     /// Integration method.
+    #[cfg_attr(feature = "serde", serde(default))]
     pub integrator: Integrator,
     /// Sampled-data feedback with this period (s), or continuous-time feedback when `None`.
+    #[cfg_attr(feature = "serde", serde(default))]
     pub control_period: Option<f64>,
     /// Measurement noise (sampled-data mode only).
+    #[cfg_attr(feature = "serde", serde(default))]
     pub noise: Option<NoiseConfig>,
     /// Transport delay between controller and plant, in whole control periods (sampled-data
     /// mode only; 0 = none).
+    #[cfg_attr(feature = "serde", serde(default))]
     pub command_delay_periods: usize,
     /// Keep every `decimation`-th row of the trace (and always the last one); 1 = every row.
     /// Metrics always use every step.
+    #[cfg_attr(feature = "serde", serde(default = "one"))]
     pub decimation: usize,
     /// Position-error threshold of the settling time, m (> 0).
+    #[cfg_attr(feature = "serde", serde(default = "default_settling_threshold"))]
     pub settling_threshold: f64,
 }
 
 /// The default settling threshold, 1 cm.
 pub const DEFAULT_SETTLING_THRESHOLD: f64 = 1e-2;
+
+#[cfg(feature = "serde")]
+fn default_dt() -> f64 {
+    DEFAULT_DT
+}
+
+#[cfg(feature = "serde")]
+fn one() -> usize {
+    1
+}
+
+#[cfg(feature = "serde")]
+fn default_settling_threshold() -> f64 {
+    DEFAULT_SETTLING_THRESHOLD
+}
 
 impl SimConfig {
     /// Continuous-time feedback, RK4, `t0 = 0`, no noise or delay, every row, 1 cm settling
@@ -214,7 +261,7 @@ impl SimConfig {
             return bad("t0", self.t0, "must be finite");
         }
         if !(self.dt.is_finite() && self.dt > 0.0) {
-            return bad("dt", self.dt, "must be finite and positive");
+            return bad("dt", self.dt, "must be positive");
         }
         if !(self.duration.is_finite() && self.duration >= 0.0) {
             return bad("duration", self.duration, "must be finite and non-negative");
@@ -230,7 +277,7 @@ impl SimConfig {
             return bad(
                 "settling_threshold",
                 self.settling_threshold,
-                "must be finite and positive",
+                "must be positive",
             );
         }
         if self.decimation == 0 {
@@ -239,7 +286,7 @@ impl SimConfig {
         match self.control_period {
             Some(period) => {
                 if !(period.is_finite() && period > 0.0) {
-                    return bad("control_period", period, "must be finite and positive");
+                    return bad("control_period", period, "must be positive");
                 }
                 let ratio = period / self.dt;
                 let whole = ratio.round();
@@ -249,20 +296,27 @@ impl SimConfig {
                 if let Some(noise) = &self.noise {
                     noise.validate()?;
                 }
+                if self.command_delay_periods > MAX_COMMAND_DELAY_PERIODS {
+                    return bad(
+                        "command_delay_periods",
+                        self.command_delay_periods as f64,
+                        "must be at most 1000 control periods",
+                    );
+                }
             }
             None => {
                 if self.noise.is_some() {
                     return Err(SimError::InvalidConfig {
                         field: "noise",
                         value: None,
-                        reason: "needs a control period (sampled-data mode)",
+                        reason: "needs a control period (noise is added to sampled measurements)",
                     });
                 }
                 if self.command_delay_periods > 0 {
                     return bad(
                         "command_delay_periods",
                         self.command_delay_periods as f64,
-                        "needs a control period (sampled-data mode)",
+                        "needs a control period (a delay counts whole control periods)",
                     );
                 }
             }
@@ -295,6 +349,66 @@ impl SimConfig {
             self.t0 + self.duration
         } else {
             self.t0 + k as f64 * self.dt
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_and_limits() {
+        assert_eq!(
+            NoiseConfig::default(),
+            NoiseConfig::new(0.0, 0.0, 0.0, 0.0, 0)
+        );
+        let c = SimConfig::new(DEFAULT_DT, 1.0).with_control_period(1e-2);
+        assert_eq!(c.validate(), Ok(()));
+        let delayed = c.with_command_delay(MAX_COMMAND_DELAY_PERIODS + 1);
+        assert!(matches!(
+            delayed.validate(),
+            Err(SimError::InvalidConfig {
+                field: "command_delay_periods",
+                reason: "must be at most 1000 control periods",
+                ..
+            })
+        ));
+        assert_eq!(
+            c.with_command_delay(MAX_COMMAND_DELAY_PERIODS).validate(),
+            Ok(())
+        );
+        let err = SimConfig::new(0.0, 1.0).validate().unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "invalid simulation config: dt = 0 must be positive"
+        );
+    }
+
+    #[cfg(feature = "serde")]
+    #[test]
+    fn file_form_reads_with_defaults() {
+        let c: SimConfig = serde_json::from_str(
+            r#"{"duration": 2, "control_period": 0.004, "integrator": "euler",
+                "noise": {"position_std": 0.01}}"#,
+        )
+        .expect("reads");
+        let expected = SimConfig::new(DEFAULT_DT, 2.0)
+            .with_control_period(0.004)
+            .with_integrator(Integrator::Euler)
+            .with_noise(NoiseConfig {
+                position_std: 0.01,
+                ..NoiseConfig::default()
+            });
+        assert_eq!(c, expected);
+        assert_eq!(c.validate(), Ok(()));
+        for bad in [
+            r#"{"dt": 0.01}"#,
+            r#"{"duration": 1, "integrator": "rk45"}"#,
+            r#"{"duration": 1, "noise": {"seed": 3}}"#,
+            r#"{"duration": 1, "dtt": 0.01}"#,
+        ] {
+            assert!(serde_json::from_str::<SimConfig>(bad).is_err(), "{bad}");
         }
     }
 }

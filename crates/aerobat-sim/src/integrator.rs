@@ -76,6 +76,20 @@ pub enum Integrator {
     Euler,
 }
 
+#[cfg(feature = "serde")]
+impl<'de> serde::Deserialize<'de> for Integrator {
+    /// `"rk4"` or `"euler"`.
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        match <String as serde::Deserialize>::deserialize(d)?.as_str() {
+            "rk4" => Ok(Self::Rk4),
+            "euler" => Ok(Self::Euler),
+            other => Err(serde::de::Error::custom(format!(
+                "must be \"rk4\" or \"euler\", got \"{other}\""
+            ))),
+        }
+    }
+}
+
 impl Integrator {
     /// The order of the global error.
     ///

@@ -61,7 +61,9 @@ mod simulation;
 pub mod trace;
 
 pub use campaign::{Aggregate, Campaign, CampaignReport, Percentiles};
-pub use config::{NoiseConfig, SimConfig};
+pub use config::{
+    DEFAULT_DT, DEFAULT_SETTLING_THRESHOLD, MAX_COMMAND_DELAY_PERIODS, NoiseConfig, SimConfig,
+};
 pub use error::SimError;
 pub use integrator::{Integrator, euler_step, rk4_step};
 pub use metrics::{Metrics, MetricsAccumulator};
