@@ -368,6 +368,46 @@ impl ControllerConfig {
         Ok(())
     }
 
+    /// The key an error of this configuration points at: the pole list, the pole
+    /// (`"delta_poles[1]"`) where the error has an index, and the part of a conjugate pair
+    /// (`"delta_poles[0].im"`) that is not finite.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_control::{ControllerConfig, Pole};
+    /// let config = ControllerConfig {
+    ///     delta_poles: vec![Pole::ConjugatePair { re: -1.0, im: f64::NAN }, Pole::Real(-1.0)],
+    ///     ..ControllerConfig::default()
+    /// };
+    /// let err = config.validate().unwrap_err();
+    /// assert_eq!(config.error_key(&err), "delta_poles[0].im");
+    /// ```
+    #[must_use]
+    pub fn error_key(&self, err: &ControllerConfigError) -> String {
+        let list = err.key;
+        let poles: &[Pole] = match list {
+            "position_poles" => &self.position_poles,
+            "delta_poles" => &self.delta_poles,
+            "along_poles" => &self.along_poles,
+            "lateral_poles" => &self.lateral_poles,
+            "translation_poles" => &self.translation_poles,
+            "attitude_poles" => &self.attitude_poles,
+            _ => &[],
+        };
+        match err.source {
+            ControlDesignError::UnstablePole { index, .. }
+            | ControlDesignError::NegligiblePole { index, .. } => format!("{list}[{index}]"),
+            ControlDesignError::NonFinitePole { index, re, .. } => {
+                match (poles.get(index), re.is_finite()) {
+                    (Some(Pole::ConjugatePair { .. }), true) => format!("{list}[{index}].im"),
+                    (Some(Pole::ConjugatePair { .. }), false) => format!("{list}[{index}].re"),
+                    _ => format!("{list}[{index}]"),
+                }
+            }
+            _ => list.to_string(),
+        }
+    }
+
     /// Designs the law `kind` (usually `self.kind`; `aerobat compare` builds every kind from
     /// one configuration) for the controller's model `model`.
     pub fn build(

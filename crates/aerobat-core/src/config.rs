@@ -85,6 +85,30 @@ pub fn short(v: f64) -> String {
     }
 }
 
+/// `v` with at most three decimals, trailing zeros dropped, for one-line descriptions.
+///
+/// # Example
+/// ```
+/// assert_eq!(aerobat_core::config::brief(1.2247), "1.225");
+/// assert_eq!(aerobat_core::config::brief(2.0), "2");
+/// ```
+#[must_use]
+pub fn brief(v: f64) -> String {
+    let s = format!("{v:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+/// A vector as `(x, y, z)` with [`brief`] components.
+#[must_use]
+pub fn brief_vector(v: &Vector3<f64>) -> String {
+    format!("({}, {}, {})", brief(v.x), brief(v.y), brief(v.z))
+}
+
 /// `v` if it is finite.
 ///
 /// # Example

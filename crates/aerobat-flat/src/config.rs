@@ -7,7 +7,9 @@
 //! the heading strategy; both fail with a [`ConfigError`] naming the key.
 
 use aerobat_core::STANDARD_GRAVITY;
-use aerobat_core::config::{ConfigError, direction, finite, non_negative, positive, vector};
+use aerobat_core::config::{
+    ConfigError, brief, brief_vector, direction, finite, non_negative, positive, vector,
+};
 use nalgebra::Vector3;
 
 use crate::{
@@ -427,6 +429,73 @@ impl TrajectoryConfig {
             #[cfg(feature = "min-snap")]
             Self::Waypoints(c) => c.slowdown,
         }
+    }
+
+    /// One line saying what the trajectory is, its size and speed (accelerations in g of size
+    /// `gravity`, m/s²), and the slow-down.
+    ///
+    /// # Example
+    /// ```
+    /// use aerobat_flat::config::{LoopConfig, TrajectoryConfig};
+    /// let line = TrajectoryConfig::Loop(LoopConfig::default()).describe(9.81);
+    /// assert_eq!(line, "vertical loop of radius 1.5 m at 2 g");
+    /// ```
+    #[must_use]
+    pub fn describe(&self, gravity: f64) -> String {
+        let in_g = |a: f64| {
+            if gravity > 0.0 {
+                format!("{} g", brief(a / gravity))
+            } else {
+                format!("{} m/s²", brief(a))
+            }
+        };
+        let mut line = match self {
+            Self::Hover(c) => format!("hover at {} m", brief_vector(&c.position)),
+            Self::Line(c) => format!(
+                "line from {} to {} m in {} s",
+                brief_vector(&c.start),
+                brief_vector(&c.end),
+                brief(c.move_duration)
+            ),
+            Self::Circle(c) => format!(
+                "circle of radius {} m at {} m/s",
+                brief(c.radius),
+                brief(c.speed)
+            ),
+            Self::Loop(c) => format!(
+                "vertical loop of radius {} m at {}",
+                brief(c.radius),
+                in_g(c.centripetal_acceleration)
+            ),
+            Self::BarrelRoll(c) => format!(
+                "barrel roll of radius {} m at {}, {} m/s forward",
+                brief(c.radius),
+                in_g(c.centripetal_acceleration),
+                brief(c.forward_speed)
+            ),
+            Self::FigureEight(c) => format!(
+                "figure-eight of half-width {} m, period {} s",
+                brief(c.half_width),
+                brief(c.period)
+            ),
+            Self::Cycloid(c) => format!(
+                "curtate cycloid (rolling radius {} m, tracing radius {} m, period {} s) climbing {} m",
+                brief(c.rolling_radius),
+                brief(c.tracing_radius),
+                brief(c.period),
+                brief(c.climb)
+            ),
+            #[cfg(feature = "min-snap")]
+            Self::Waypoints(c) => format!(
+                "minimum snap through {} waypoints{}",
+                c.points.len(),
+                if c.closed { ", closed" } else { "" }
+            ),
+        };
+        if let Some(f) = self.slowdown() {
+            line.push_str(&format!(", {}x slower", brief(f)));
+        }
+        line
     }
 
     /// Checks every parameter without planning (cheap; what loading a file checks), naming the

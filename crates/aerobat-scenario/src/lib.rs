@@ -30,179 +30,52 @@ mod builtin;
 pub mod campaign;
 mod error;
 pub mod pictures;
-pub mod raw;
+mod raw;
 pub mod run;
 mod summary;
 mod validate;
 
 use std::path::Path;
 
+use aerobat_core::RigidBodyParams;
+use aerobat_core::config::{ConfigError, brief, brief_vector};
+use aerobat_flat::config::{HeadingConfig, TrajectoryConfig};
 use aerobat_plant::VehicleSpec;
-use nalgebra::{Matrix3, Vector3};
+use aerobat_plant::config::inertia::Inertia;
+use aerobat_plant::config::{WindConfig, mass_properties};
+use aerobat_sim::{Integrator, NoiseConfig};
+use nalgebra::Vector3;
 
 pub use aerobat_control::{ControllerConfig, ControllerKind, Pole};
+pub use aerobat_plant::config::MASS_RANGE_KG;
+pub use aerobat_sim::DEFAULT_DT;
 pub use builtin::{BUILTIN, Builtin, builtin};
 pub use error::ScenarioError;
 pub use pictures::OutputSpec;
 pub use run::{Overrides, Perturbation, Prepared};
 pub use summary::{Failure, IntegralSummary, Summary, fly, is_interrupted, short};
-pub(crate) use validate::controller_error;
-pub use validate::{DEFAULT_DT, MASS_RANGE_KG, MAX_STEPS};
+pub use validate::MAX_STEPS;
 
-/// The position trajectory of a scenario (validated parameters).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Shape {
-    /// Hold a position, m.
-    Hover {
-        /// Position, m.
-        position: Vector3<f64>,
-    },
-    /// A C⁶ rest-to-rest line.
-    Line {
-        /// Start, m.
-        start: Vector3<f64>,
-        /// End, m.
-        end: Vector3<f64>,
-        /// When the move starts, s.
-        start_time: f64,
-        /// How long it takes, s.
-        move_duration: f64,
-    },
-    /// A circle at constant speed.
-    Circle {
-        /// Center, m.
-        center: Vector3<f64>,
-        /// Plane normal (non-zero).
-        normal: Vector3<f64>,
-        /// Radius, m.
-        radius: f64,
-        /// Speed, m/s.
-        speed: f64,
-    },
-    /// A vertical loop in the x–z plane, starting at the bottom moving +x.
-    Loop {
-        /// Center, m.
-        center: Vector3<f64>,
-        /// Radius, m.
-        radius: f64,
-        /// Centripetal acceleration, m/s² (> g: upside down at the top).
-        centripetal_acceleration: f64,
-    },
-    /// A helix about the direction of travel.
-    BarrelRoll {
-        /// A point on the roll axis, m.
-        axis_point: Vector3<f64>,
-        /// Direction of travel (not vertical).
-        direction: Vector3<f64>,
-        /// Roll radius, m.
-        radius: f64,
-        /// Forward speed, m/s.
-        forward_speed: f64,
-        /// Centripetal acceleration of the roll, m/s² (roll rate √(a/ρ)).
-        centripetal_acceleration: f64,
-    },
-    /// The lemniscate of Gerono.
-    FigureEight {
-        /// Center, m.
-        center: Vector3<f64>,
-        /// Half width along x, m.
-        half_width: f64,
-        /// Period, s.
-        period: f64,
-    },
-    /// The paper's curtate cycloid with a climb.
-    Cycloid {
-        /// Rolling radius, m.
-        rolling_radius: f64,
-        /// Tracing radius, m.
-        tracing_radius: f64,
-        /// Period, s.
-        period: f64,
-        /// Climb, m.
-        climb: f64,
-        /// Climb start, s.
-        climb_start: f64,
-        /// Climb duration, s.
-        climb_duration: f64,
-        /// Origin offset, m.
-        origin: Vector3<f64>,
-    },
-    /// Minimum snap through waypoints.
-    Waypoints {
-        /// The waypoints, m.
-        points: Vec<Vector3<f64>>,
-        /// How segment durations are chosen.
-        timing: Timing,
-        /// Closed loop.
-        closed: bool,
-    },
-}
-
-impl Shape {
-    /// The kind name used in files.
-    #[must_use]
-    pub fn kind(&self) -> &'static str {
-        match self {
-            Self::Hover { .. } => "hover",
-            Self::Line { .. } => "line",
-            Self::Circle { .. } => "circle",
-            Self::Loop { .. } => "loop",
-            Self::BarrelRoll { .. } => "barrel-roll",
-            Self::FigureEight { .. } => "figure-eight",
-            Self::Cycloid { .. } => "cycloid",
-            Self::Waypoints { .. } => "waypoints",
-        }
-    }
-}
-
-/// Segment timing of a minimum-snap trajectory.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Timing {
-    /// From speed and acceleration limits (m/s, m/s²).
-    Limits {
-        /// v_max, m/s.
-        max_speed: f64,
-        /// a_max, m/s².
-        max_acceleration: f64,
-    },
-    /// Explicit durations, s.
-    Durations(Vec<f64>),
-}
-
-/// The trajectory: a shape and an optional slow-down factor.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TrajectorySpec {
-    /// The shape.
-    pub shape: Shape,
-    /// Fly it `slowdown` times slower (None = as planned).
-    pub slowdown: Option<f64>,
-}
-
-/// The heading strategy.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum HeadingSpec {
-    /// ē_x along the velocity (the paper's §5).
-    Velocity,
-    /// ē_x along the projection of a fixed world direction.
-    Fixed(Vector3<f64>),
-    /// Parallel transport from an initial world direction.
-    MinimalRotation(Vector3<f64>),
-}
-
-/// The initial error with respect to the reference at t₀.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The initial error with respect to the reference at t₀ (`[initial_error]`; every key defaults
+/// to zero error, the tilt axis to e_x).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct InitialError {
     /// d(0) = r(0) − r_R(0), world, m.
+    #[serde(with = "aerobat_core::config::vec3")]
     pub position: Vector3<f64>,
     /// ḋ(0), world, m/s.
+    #[serde(with = "aerobat_core::config::vec3")]
     pub velocity: Vector3<f64>,
-    /// δ(0), rad.
+    /// δ(0), rad, in [−π, π].
     pub delta: f64,
-    /// α(0), rad.
+    /// α(0), rad, in [0, π].
     pub tilt: f64,
-    /// Tilt axis in reference coordinates (horizontal unit vector).
+    /// Tilt axis in reference coordinates (made a horizontal unit vector when loaded).
+    #[serde(with = "aerobat_core::config::vec3")]
     pub tilt_axis: Vector3<f64>,
     /// Body-rate error, rad/s, body coordinates.
+    #[serde(with = "aerobat_core::config::vec3")]
     pub omega: Vector3<f64>,
 }
 
@@ -219,65 +92,40 @@ impl Default for InitialError {
     }
 }
 
-/// The controller's model of the vehicle.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The controller's model of the vehicle (`[model]`): mass and inertia, each `None` for the
+/// true vehicle's (a model that differs is a model mismatch the law has to cope with).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ModelSpec {
     /// kg.
-    pub mass: f64,
-    /// kg·m².
-    pub inertia: Matrix3<f64>,
+    pub mass: Option<f64>,
+    /// kg·m², `[Ixx, Iyy, Izz]` or a 3×3 matrix.
+    pub inertia: Option<Inertia>,
 }
 
-/// Wind.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum WindSpec {
-    /// None.
-    Calm,
-    /// Constant, m/s.
-    Constant(Vector3<f64>),
-    /// mean + amplitude·sin(ω t + φ).
-    Gust {
-        /// m/s.
-        mean: Vector3<f64>,
-        /// m/s.
-        amplitude: Vector3<f64>,
-        /// rad/s.
-        angular_frequency: f64,
-        /// rad.
-        phase: f64,
-    },
-    /// Dryden turbulence about a mean wind at an altitude.
-    Dryden {
-        /// m/s.
-        mean: Vector3<f64>,
-        /// m.
-        altitude: f64,
-    },
+impl ModelSpec {
+    /// The model's mass properties, checked as a vehicle's are (keys `mass`, `inertia`).
+    pub fn params(&self, vehicle: &VehicleSpec) -> Result<RigidBodyParams, ConfigError> {
+        let inertia = self.inertia.map_or(vehicle.inertia, |i| i.0);
+        mass_properties(self.mass.unwrap_or(vehicle.mass), &inertia)
+    }
 }
 
-/// Measurement noise standard deviations.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct NoiseSpec {
-    /// m.
-    pub position_std: f64,
-    /// m/s.
-    pub velocity_std: f64,
-    /// rad.
-    pub attitude_std: f64,
-    /// rad/s.
-    pub omega_std: f64,
-}
-
-/// How the closed loop is simulated.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// How the closed loop is simulated (`[simulation]`): the simulator's settings, typed with
+/// aerobat-sim's configuration types, the plant's gravity and wind, and the seed of noise and
+/// turbulence. Defaults: the sim crate's ([`DEFAULT_DT`], RK4, continuous-time feedback, every
+/// row, 1 cm settling threshold), standard gravity, calm air, seed 0, no noise.
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SimulationSpec {
     /// Integration step, s.
     pub dt: f64,
     /// Sampled-data period, s (None = continuous-time feedback).
     pub control_period: Option<f64>,
-    /// RK4 (true) or explicit Euler (false).
-    pub rk4: bool,
+    /// The integrator (`"rk4"` or `"euler"`).
+    pub integrator: Integrator,
     /// Gravity, world, m/s².
+    #[serde(with = "aerobat_core::config::vec3")]
     pub gravity: Vector3<f64>,
     /// Command delay in control periods.
     pub command_delay: usize,
@@ -287,15 +135,65 @@ pub struct SimulationSpec {
     pub settling_threshold: f64,
     /// Seed of noise and turbulence.
     pub seed: u64,
-    /// Wind.
-    pub wind: WindSpec,
-    /// Measurement noise.
-    pub noise: Option<NoiseSpec>,
+    /// Wind (`[simulation.wind]`; read by the loader, whose errors name its keys).
+    #[serde(skip)]
+    pub wind: WindConfig,
+    /// Measurement noise (its seed is `seed`).
+    pub noise: Option<NoiseConfig>,
+    /// `[simulation.wind]` as written, until the loader reads it.
+    #[serde(rename = "wind")]
+    pub(crate) wind_table: Option<toml::Table>,
 }
 
-/// Monte Carlo perturbations (`aerobat campaign`): relative spreads s perturb a parameter p to
-/// p·(1 + s·u), u uniform in [−1, 1); the plant is perturbed, the controller keeps its model.
-#[derive(Debug, Clone, Copy, PartialEq)]
+impl Default for SimulationSpec {
+    fn default() -> Self {
+        Self {
+            dt: DEFAULT_DT,
+            control_period: None,
+            integrator: Integrator::Rk4,
+            gravity: aerobat_core::standard_gravity(),
+            command_delay: 0,
+            trace_every: 1,
+            settling_threshold: aerobat_sim::DEFAULT_SETTLING_THRESHOLD,
+            seed: 0,
+            wind: WindConfig::default(),
+            noise: None,
+            wind_table: None,
+        }
+    }
+}
+
+impl SimulationSpec {
+    /// The simulator's settings for a run of `duration` s from `t0` with step `dt`.
+    ///
+    /// # Example
+    /// ```
+    /// let s = aerobat_scenario::SimulationSpec::default();
+    /// assert_eq!(s.sim_config(1e-3, 0.0, 2.0).steps()?, 2000);
+    /// # Ok::<(), aerobat_sim::SimError>(())
+    /// ```
+    #[must_use]
+    pub fn sim_config(&self, dt: f64, t0: f64, duration: f64) -> aerobat_sim::SimConfig {
+        let mut config = aerobat_sim::SimConfig::new(dt, duration)
+            .with_t0(t0)
+            .with_integrator(self.integrator)
+            .with_decimation(self.trace_every)
+            .with_settling_threshold(self.settling_threshold)
+            .with_command_delay(self.command_delay);
+        config.control_period = self.control_period;
+        config.noise = self.noise.map(|n| NoiseConfig {
+            seed: self.seed,
+            ..n
+        });
+        config
+    }
+}
+
+/// Monte Carlo perturbations (`[campaign]`, `aerobat campaign`): relative spreads s perturb a
+/// parameter p to p·(1 + s·u), u uniform in [−1, 1); the plant is perturbed, the controller
+/// keeps its model. Defaults: 100 runs, seed 1, no spread, success below 1 cm.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct CampaignSpec {
     /// Default number of runs.
     pub runs: usize,
@@ -323,6 +221,25 @@ pub struct CampaignSpec {
     pub success_error: f64,
 }
 
+impl Default for CampaignSpec {
+    fn default() -> Self {
+        Self {
+            runs: 100,
+            seed: 1,
+            mass: 0.0,
+            inertia: 0.0,
+            arm_length: 0.0,
+            torque_coefficient: 0.0,
+            initial_position: 0.0,
+            initial_velocity: 0.0,
+            initial_delta: 0.0,
+            initial_tilt: 0.0,
+            wind: 0.0,
+            success_error: 1e-2,
+        }
+    }
+}
+
 /// A validated scenario.
 ///
 /// # Example
@@ -341,41 +258,24 @@ pub struct Scenario {
     pub description: String,
     /// Simulated duration, s (None = the trajectory's planned span).
     pub duration: Option<f64>,
-    /// The true vehicle.
+    /// The true vehicle (its motor lag included).
     pub vehicle: VehicleSpec,
-    /// Motor lag time constant, s (None = instantaneous rotors).
-    pub motor_time_constant: Option<f64>,
     /// The trajectory.
-    pub trajectory: TrajectorySpec,
+    pub trajectory: TrajectoryConfig,
     /// The heading strategy.
-    pub heading: HeadingSpec,
+    pub heading: HeadingConfig,
     /// The initial error.
     pub initial_error: InitialError,
     /// The controller: the kind and every law's poles.
     pub controller: ControllerConfig,
-    /// The controller's model (None = the vehicle's mass and inertia).
-    pub model: Option<ModelSpec>,
+    /// The controller's model.
+    pub model: ModelSpec,
     /// The simulation.
     pub simulation: SimulationSpec,
     /// Campaign perturbations.
     pub campaign: CampaignSpec,
     /// How the flight is pictured (`[output]`).
     pub output: OutputSpec,
-}
-
-/// `v` with at most three decimals, trailing zeros dropped (1.2247 → "1.225", 2.0 → "2").
-fn brief(v: f64) -> String {
-    let s = format!("{v:.3}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".to_string()
-    } else {
-        s.to_string()
-    }
-}
-
-fn brief_vector(v: &Vector3<f64>) -> String {
-    format!("({}, {}, {})", brief(v.x), brief(v.y), brief(v.z))
 }
 
 impl Scenario {
@@ -390,83 +290,7 @@ impl Scenario {
     /// ```
     #[must_use]
     pub fn summary(&self) -> String {
-        let g = self.simulation.gravity.norm();
-        let in_g = |a: f64| {
-            if g > 0.0 {
-                format!("{} g", brief(a / g))
-            } else {
-                format!("{} m/s²", brief(a))
-            }
-        };
-        let mut line = match &self.trajectory.shape {
-            Shape::Hover { position } => format!("hover at {} m", brief_vector(position)),
-            Shape::Line {
-                start,
-                end,
-                move_duration,
-                ..
-            } => format!(
-                "line from {} to {} m in {} s",
-                brief_vector(start),
-                brief_vector(end),
-                brief(*move_duration)
-            ),
-            Shape::Circle { radius, speed, .. } => {
-                format!(
-                    "circle of radius {} m at {} m/s",
-                    brief(*radius),
-                    brief(*speed)
-                )
-            }
-            Shape::Loop {
-                radius,
-                centripetal_acceleration,
-                ..
-            } => format!(
-                "vertical loop of radius {} m at {}",
-                brief(*radius),
-                in_g(*centripetal_acceleration)
-            ),
-            Shape::BarrelRoll {
-                radius,
-                forward_speed,
-                centripetal_acceleration,
-                ..
-            } => format!(
-                "barrel roll of radius {} m at {}, {} m/s forward",
-                brief(*radius),
-                in_g(*centripetal_acceleration),
-                brief(*forward_speed)
-            ),
-            Shape::FigureEight {
-                half_width, period, ..
-            } => format!(
-                "figure-eight of half-width {} m, period {} s",
-                brief(*half_width),
-                brief(*period)
-            ),
-            Shape::Cycloid {
-                rolling_radius,
-                tracing_radius,
-                period,
-                climb,
-                ..
-            } => format!(
-                "curtate cycloid (rolling radius {} m, tracing radius {} m, period {} s) climbing {} m",
-                brief(*rolling_radius),
-                brief(*tracing_radius),
-                brief(*period),
-                brief(*climb)
-            ),
-            Shape::Waypoints { points, closed, .. } => format!(
-                "minimum snap through {} waypoints{}",
-                points.len(),
-                if *closed { ", closed" } else { "" }
-            ),
-        };
-        if let Some(f) = self.trajectory.slowdown {
-            line.push_str(&format!(", {}x slower", brief(f)));
-        }
+        let mut line = self.trajectory.describe(self.simulation.gravity.norm());
         let e = &self.initial_error;
         if e.position != Vector3::zeros() {
             line.push_str(&format!(

@@ -14,17 +14,16 @@
 //! so that the attitude-rate error ω_D = ω − Dᵀω̄_R is ω_err.
 
 use aerobat_control::{BuiltLaw, Law, LawVisitor, Pole};
-use aerobat_core::{Controller, Plant, Reference, ReferenceError, RigidBodyParams, RigidBodyState};
-use aerobat_flat::{
-    BarrelRoll, Circle, DynTrajectory, FigureEight, FlatReference, Heading, Hover, Line, MinSnap,
-    PaperCycloid, PositionTrajectory, RotorEnvelope, RotorReport, TimeAllocation, TimeScaled,
-    Waypoint,
-};
-use aerobat_plant::{DrydenParams, MotorLag, Quadrotor, QuadrotorParams, VehicleSpec, Wind};
-use aerobat_sim::{Integrator, NoiseConfig, RunReport, SimConfig, SimError, Simulation, TraceSink};
+use aerobat_core::{Controller, Plant, Reference, ReferenceError, RigidBodyState};
+use aerobat_flat::{DynTrajectory, FlatReference, PositionTrajectory, RotorEnvelope, RotorReport};
+use aerobat_plant::{MotorLag, Quadrotor, QuadrotorParams, VehicleSpec, Wind};
+use aerobat_sim::{RunReport, SimConfig, SimError, Simulation, TraceSink};
 use nalgebra::{Rotation3, Unit, Vector3};
 
-use crate::{ControllerKind, HeadingSpec, Scenario, ScenarioError, Shape, Timing, WindSpec};
+use aerobat_core::config::positive;
+
+use crate::validate::{at, controller_error, sim_error};
+use crate::{ControllerKind, Scenario, ScenarioError};
 
 /// Command-line overrides of a scenario.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -121,107 +120,6 @@ fn invalid(path: &str, reason: impl core::fmt::Display) -> ScenarioError {
     ScenarioError::invalid(path, reason.to_string())
 }
 
-/// The position trajectory of a shape.
-fn trajectory(shape: &Shape, slowdown: Option<f64>) -> Result<DynTrajectory, ScenarioError> {
-    let p = "trajectory";
-    let plan = |e: aerobat_flat::PlanError| invalid(p, e);
-    let inner: DynTrajectory = match shape {
-        Shape::Hover { position } => Box::new(Hover::new(*position)),
-        Shape::Line {
-            start,
-            end,
-            start_time,
-            move_duration,
-        } => Box::new(Line::new(*start, *end, *start_time, *move_duration).map_err(plan)?),
-        Shape::Circle {
-            center,
-            normal,
-            radius,
-            speed,
-        } => Box::new(Circle::new(*center, *normal, *radius, *speed).map_err(plan)?),
-        Shape::Loop {
-            center,
-            radius,
-            centripetal_acceleration,
-        } => Box::new(
-            Circle::vertical_loop(*center, *radius, *centripetal_acceleration).map_err(plan)?,
-        ),
-        Shape::BarrelRoll {
-            axis_point,
-            direction,
-            radius,
-            forward_speed,
-            centripetal_acceleration,
-        } => Box::new(
-            BarrelRoll::new(
-                *axis_point,
-                *direction,
-                *radius,
-                *forward_speed,
-                (centripetal_acceleration / radius).sqrt(),
-            )
-            .map_err(plan)?,
-        ),
-        Shape::FigureEight {
-            center,
-            half_width,
-            period,
-        } => Box::new(FigureEight::new(*center, *half_width, *period).map_err(plan)?),
-        Shape::Cycloid {
-            rolling_radius,
-            tracing_radius,
-            period,
-            climb,
-            climb_start,
-            climb_duration,
-            origin,
-        } => Box::new(
-            PaperCycloid::new(
-                *rolling_radius,
-                *tracing_radius,
-                *period,
-                *climb,
-                *climb_start,
-                *climb_duration,
-            )
-            .map_err(plan)?
-            .with_origin(*origin),
-        ),
-        Shape::Waypoints {
-            points,
-            timing,
-            closed,
-        } => {
-            let waypoints = points.iter().map(|w| Waypoint::new(*w)).collect();
-            let allocation = match timing {
-                Timing::Limits {
-                    max_speed,
-                    max_acceleration,
-                } => TimeAllocation::Limits {
-                    max_speed: *max_speed,
-                    max_acceleration: *max_acceleration,
-                },
-                Timing::Durations(d) => TimeAllocation::Durations(d.clone()),
-            };
-            let mut problem = MinSnap::new(waypoints, allocation);
-            if *closed {
-                problem = problem.closed();
-            }
-            Box::new(
-                problem
-                    .plan()
-                    .map_err(|e| invalid("trajectory.points", e))?,
-            )
-        }
-    };
-    match slowdown {
-        None => Ok(inner),
-        Some(f) => Ok(Box::new(
-            TimeScaled::slowed(inner, f).map_err(|e| invalid("trajectory.slowdown", e))?,
-        )),
-    }
-}
-
 /// Where a reference error points in the scenario file.
 fn reference_error_path(err: &ReferenceError) -> &'static str {
     match err {
@@ -262,30 +160,19 @@ impl Prepared {
     pub fn new(scenario: Scenario, overrides: Overrides) -> Result<Self, ScenarioError> {
         let controller = overrides.controller.unwrap_or(scenario.controller.kind);
         let sim = &scenario.simulation;
-        let dt = match overrides.dt {
-            Some(dt) if !(dt.is_finite() && dt > 0.0) => {
-                return Err(invalid("--dt", format!("must be positive, got {dt}")));
-            }
-            Some(dt) => dt,
-            None => sim.dt,
-        };
-        let trajectory = trajectory(&scenario.trajectory.shape, scenario.trajectory.slowdown)?;
+        let dt = overrides.dt.map(|dt| positive("", dt).map_err(at("--dt")));
+        let dt = dt.transpose()?.unwrap_or(sim.dt);
+        let trajectory: DynTrajectory = scenario.trajectory.build().map_err(at("trajectory"))?;
         let (t0, t_span_end) = trajectory.time_span();
         let duration = match (overrides.duration, scenario.duration) {
-            (Some(d), _) if !(d.is_finite() && d > 0.0) => {
-                return Err(invalid("--duration", format!("must be positive, got {d}")));
-            }
-            (Some(d), _) | (None, Some(d)) => d,
-            (None, None) => {
-                let span = t_span_end - t0;
-                if !(span.is_finite() && span > 0.0) {
-                    return Err(invalid(
-                        "duration",
-                        format!("the trajectory's planned span is {span} s; set duration"),
-                    ));
-                }
-                span
-            }
+            (Some(d), _) => positive("", d).map_err(at("--duration"))?,
+            (None, Some(d)) => d,
+            (None, None) => positive("", t_span_end - t0).map_err(|e| {
+                invalid(
+                    "duration",
+                    format!("the trajectory's planned span {}; set duration", e.reason),
+                )
+            })?,
         };
         if duration / dt > crate::MAX_STEPS {
             return Err(invalid(
@@ -297,30 +184,23 @@ impl Prepared {
                 ),
             ));
         }
-        let heading = match scenario.heading {
-            HeadingSpec::Velocity => Heading::Velocity,
-            HeadingSpec::Fixed(direction_world) => Heading::Fixed { direction_world },
-            HeadingSpec::MinimalRotation(initial_direction_world) => Heading::MinimalRotation {
-                initial_direction_world,
-                span: Some((t0, t0 + duration)),
-            },
-        };
+        let heading = scenario
+            .heading
+            .build((t0, t0 + duration))
+            .map_err(at("heading"))?;
         let reference = FlatReference::new(trajectory, heading, sim.gravity)
             .map_err(|e| invalid("heading", e))?;
         Self::scan(&reference, &scenario.vehicle, t0, duration, dt)?;
 
-        let model = match &scenario.model {
-            Some(m) => RigidBodyParams::new(m.mass, m.inertia),
-            None => RigidBodyParams::new(scenario.vehicle.mass, scenario.vehicle.inertia),
-        }
-        .map_err(|e| invalid("model", e))?;
+        let model = scenario.model.params(&scenario.vehicle);
+        let model = model.map_err(at("model"))?;
         let BuiltLaw {
             law,
             poles: poles_used,
         } = scenario
             .controller
             .build(controller, model)
-            .map_err(|e| crate::controller_error(&scenario.controller, &e))?;
+            .map_err(|e| controller_error(&scenario.controller, &e))?;
 
         let r0 = reference
             .sample(t0)
@@ -336,37 +216,10 @@ impl Prepared {
             omega_body: reference_from_body.inverse() * r0.omega_reference() + e.omega,
         };
 
-        let mut config = SimConfig::new(dt, duration)
-            .with_t0(t0)
-            .with_integrator(if sim.rk4 {
-                Integrator::Rk4
-            } else {
-                Integrator::Euler
-            })
-            .with_decimation(sim.trace_every)
-            .with_settling_threshold(sim.settling_threshold)
-            .with_command_delay(sim.command_delay);
-        if let Some(period) = sim.control_period {
-            config = config.with_control_period(period);
-        }
-        if let Some(n) = &sim.noise {
-            config = config.with_noise(NoiseConfig::new(
-                n.position_std,
-                n.velocity_std,
-                n.attitude_std,
-                n.omega_std,
-                sim.seed,
-            ));
-        }
-        config.validate().map_err(|e| match e {
-            SimError::InvalidConfig { field, .. } => invalid(&format!("simulation.{field}"), e),
-            other => invalid("simulation", other),
-        })?;
-        let motor_lag = scenario
-            .motor_time_constant
-            .map(|t| MotorLag::new(t).map_err(|e| invalid("vehicle.motor_time_constant", e)))
-            .transpose()?;
-        let wind = wind(&scenario.simulation.wind, sim.seed)?;
+        let config = sim.sim_config(dt, t0, duration);
+        config.validate().map_err(|e| sim_error(&e))?;
+        let motor_lag = scenario.vehicle.motor_lag().map_err(at("vehicle"))?;
+        let wind = sim.wind.build(sim.seed).map_err(at("simulation.wind"))?;
         Self::check_wind(&scenario, &wind)?;
         let prepared = Self {
             scenario,
@@ -398,31 +251,25 @@ impl Prepared {
         dt: f64,
     ) -> Result<(), ScenarioError> {
         let n = ((duration / dt).ceil()).clamp(1.0, 20_000.0);
-        let params = RigidBodyParams::new(vehicle.mass, vehicle.inertia)
-            .map_err(|e| invalid("vehicle", e))?;
+        let params = vehicle.build().map_err(at("vehicle"))?;
         let limited = vehicle.rotor_force_min.is_finite() || vehicle.rotor_force_max.is_finite();
-        let envelope = if limited {
-            let allocation = *QuadrotorParams::from_spec(vehicle)
-                .map_err(|e| invalid("vehicle", e))?
-                .allocation()
-                .matrix();
-            Some(
+        let (min, max) = (vehicle.rotor_force_min, vehicle.rotor_force_max);
+        let envelope = limited
+            .then(|| {
                 RotorEnvelope::new(
-                    allocation,
-                    vehicle.rotor_force_min.max(f64::MIN),
-                    vehicle.rotor_force_max.min(f64::MAX),
+                    *params.allocation().matrix(),
+                    min.max(f64::MIN),
+                    max.min(f64::MAX),
                 )
-                .map_err(|e| invalid("vehicle", e))?,
-            )
-        } else {
-            None
-        };
+            })
+            .transpose()
+            .map_err(|e| invalid("vehicle", e))?;
         let report = aerobat_flat::scan(
             reference,
             t0,
             t0 + duration,
             duration / n,
-            &params,
+            params.rigid_body(),
             envelope.as_ref(),
         )
         .map_err(|e| invalid("trajectory", e))?;
@@ -474,18 +321,14 @@ impl Prepared {
     /// drag-free vehicle it would silently give the calm-air flight. An error, as in the library
     /// (`Quadrotor::try_with_wind`), naming the wind key.
     fn check_wind(scenario: &Scenario, wind: &Wind) -> Result<(), ScenarioError> {
-        let params =
-            QuadrotorParams::from_spec(&scenario.vehicle).map_err(|e| invalid("vehicle", e))?;
-        let hint = "; set vehicle.drag (kg/s)";
-        params
-            .check_wind(wind)
-            .map_err(|e| invalid("simulation.wind", format!("{e}{hint}")))?;
-        if scenario.campaign.wind > 0.0 {
-            let spread = Wind::constant(Vector3::new(scenario.campaign.wind, 0.0, 0.0))
-                .map_err(|e| invalid("campaign.wind", e))?;
+        let params = scenario.vehicle.build().map_err(at("vehicle"))?;
+        let spread = Vector3::new(scenario.campaign.wind, 0.0, 0.0);
+        let spread = Wind::constant(spread).map_err(|e| invalid("campaign.wind", e))?;
+        let spread = (scenario.campaign.wind > 0.0).then_some(("campaign.wind", &spread));
+        for (key, wind) in [("simulation.wind", wind)].into_iter().chain(spread) {
             params
-                .check_wind(&spread)
-                .map_err(|e| invalid("campaign.wind", format!("{e}{hint}")))?;
+                .check_wind(wind)
+                .map_err(|e| invalid(key, format!("{e}; set vehicle.drag (kg/s)")))?;
         }
         Ok(())
     }
@@ -663,25 +506,6 @@ fn simulate<P: Plant, C: Controller, S: TraceSink + ?Sized>(
             final_rigid_body: *x0,
             final_integral: None,
         },
-    }
-}
-
-/// The scenario's wind.
-fn wind(spec: &WindSpec, seed: u64) -> Result<Wind, ScenarioError> {
-    let path = "simulation.wind";
-    match *spec {
-        WindSpec::Calm => Ok(Wind::calm()),
-        WindSpec::Constant(v) => Wind::constant(v).map_err(|e| invalid(path, e)),
-        WindSpec::Gust {
-            mean,
-            amplitude,
-            angular_frequency,
-            phase,
-        } => Wind::gust(mean, amplitude, angular_frequency, phase).map_err(|e| invalid(path, e)),
-        WindSpec::Dryden { mean, altitude } => {
-            Wind::turbulence(&DrydenParams::low_altitude(mean, altitude, seed))
-                .map_err(|e| invalid(path, e))
-        }
     }
 }
 

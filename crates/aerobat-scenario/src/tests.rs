@@ -36,7 +36,8 @@ fn paper_scenario_matches_the_paper() {
     assert!((s.initial_error.delta - 0.99 * std::f64::consts::PI).abs() < 1e-15);
     assert_eq!(s.controller.kind, ControllerKind::Dynamic);
     assert_eq!(s.controller.position_poles, vec![Pole::Real(-1.5); 4]);
-    assert_eq!(s.heading, HeadingSpec::Velocity);
+    assert_eq!(s.heading, aerobat_flat::config::HeadingConfig::default());
+    assert_eq!(s.heading.kind(), "velocity");
     assert_eq!(s.duration, Some(15.0));
 }
 
@@ -54,10 +55,11 @@ fn defaults_are_the_reference_vehicle_and_default_poles() {
     assert_eq!(s.simulation.control_period, None);
     assert_eq!(s.name, "scenario");
     assert_eq!(
-        s.trajectory.shape,
-        Shape::Hover {
-            position: Vector3::new(0.0, 0.0, 1.0)
-        }
+        s.trajectory,
+        aerobat_flat::config::TrajectoryConfig::Hover(aerobat_flat::config::HoverConfig {
+            position: Vector3::new(0.0, 0.0, 1.0),
+            slowdown: None,
+        })
     );
 }
 
