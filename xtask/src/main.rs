@@ -64,20 +64,29 @@ const STEPS: &[Step] = &[
         name: "features",
         slow: false,
         // A controller-only user builds aerobat-flat without faer (`min-snap` off), and a
-        // library user of the facade builds it without the CLI's dependencies (`cli` off).
+        // library user of the facade builds it without the CLI's dependencies (`cli` off). The
+        // configuration types build without their file form (`serde` off, alone; a workspace
+        // build unifies it on) and with it but without faer.
         run: |root| {
-            cargo(
-                root,
-                &["check", "-p", "aerobat-flat", "--no-default-features"],
-                &[],
-            )?;
-            cargo(
-                root,
+            for args in [
+                &["check", "-p", "aerobat-flat", "--no-default-features"][..],
+                &[
+                    "check",
+                    "-p",
+                    "aerobat-flat",
+                    "--no-default-features",
+                    "--features",
+                    "serde",
+                ],
+                &["check", "-p", "aerobat-plant"],
+                &["check", "-p", "aerobat-sim"],
                 &["check", "-p", "aerobat", "--no-default-features"],
-                &[],
-            )
+            ] {
+                cargo(root, args, &[])?;
+            }
+            Ok(())
         },
-        hint: "code outside aerobat-flat's `min-snap` or aerobat's `cli` feature uses it; gate it with #[cfg(feature = \"...\")]",
+        hint: "code outside aerobat-flat's `min-snap`, a crate's `serde` or aerobat's `cli` feature uses it; gate it with #[cfg(feature = \"...\")]",
     },
     Step {
         name: "examples",
