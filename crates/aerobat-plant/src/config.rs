@@ -27,6 +27,40 @@ pub const MASS_RANGE_KG: (f64, f64) = (1e-6, 1e6);
 /// mass range does for forces.
 pub const INERTIA_RANGE_KG_M2: (f64, f64) = (1e-12, 1e6);
 
+/// The largest gravity a plant may fly in, m/s² (about 100 g): beyond it the reference's
+/// r̈_R − g and the vehicle's weight leave the range where a flight means anything (gravity
+/// −1e308 overflowed in planning and was blamed on the trajectory).
+pub const MAX_GRAVITY: f64 = 1e3;
+
+/// `g` (world, m/s²) if its components are finite and its size at most [`MAX_GRAVITY`].
+///
+/// # Example
+/// ```
+/// use aerobat_plant::nalgebra::Vector3;
+/// let err = aerobat_plant::config::check_gravity("gravity", &Vector3::new(0.0, 0.0, -1e308)).unwrap_err();
+/// assert_eq!(err.reason, "|g| must be at most 1000 m/s² (about 100 g), got 1e308 m/s²");
+/// ```
+pub fn check_gravity(key: &str, g: &Vector3<f64>) -> Result<Vector3<f64>, ConfigError> {
+    let g = vector(key, g)?;
+    // The largest component first: the norm of (0, 0, -1e308) overflows.
+    let size = if g.amax() > MAX_GRAVITY {
+        g.amax()
+    } else {
+        g.norm()
+    };
+    if size <= MAX_GRAVITY {
+        Ok(g)
+    } else {
+        Err(ConfigError::new(
+            key,
+            format!(
+                "|g| must be at most {MAX_GRAVITY} m/s² (about 100 g), got {} m/s²",
+                short(size)
+            ),
+        ))
+    }
+}
+
 /// A plain description of a vehicle, as a scenario's `[vehicle]` table gives it; the default is
 /// the reference vehicle ([`VehicleSpec::reference`]). [`VehicleSpec::build`] validates it into
 /// [`QuadrotorParams`] (also [`QuadrotorParams::from_spec`], with the plant's own error).

@@ -115,7 +115,7 @@ impl ModelSpec {
 /// aerobat-sim's configuration types, the plant's gravity and wind, and the seed of noise and
 /// turbulence. Defaults: the sim crate's ([`DEFAULT_DT`], RK4, continuous-time feedback, every
 /// row, 1 cm settling threshold), standard gravity, calm air, seed 0, no noise.
-#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SimulationSpec {
     /// Integration step, s.
@@ -135,14 +135,11 @@ pub struct SimulationSpec {
     pub settling_threshold: f64,
     /// Seed of noise and turbulence.
     pub seed: u64,
-    /// Wind (`[simulation.wind]`; read by the loader, whose errors name its keys).
+    /// Wind (`[simulation.wind]`, read by kind as the other tagged tables).
     #[serde(skip)]
     pub wind: WindConfig,
     /// Measurement noise (its seed is `seed`).
     pub noise: Option<NoiseConfig>,
-    /// `[simulation.wind]` as written, until the loader reads it.
-    #[serde(rename = "wind")]
-    pub(crate) wind_table: Option<toml::Table>,
 }
 
 impl Default for SimulationSpec {
@@ -158,7 +155,6 @@ impl Default for SimulationSpec {
             seed: 0,
             wind: WindConfig::default(),
             noise: None,
-            wind_table: None,
         }
     }
 }

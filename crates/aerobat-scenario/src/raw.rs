@@ -2,12 +2,13 @@
 //! typed with the owning crates' configuration types (`[vehicle]` aerobat-plant's
 //! `VehicleSpec`, `[controller]` aerobat-control's `ControllerConfig`, `[simulation]` this
 //! crate's section of aerobat-sim's and aerobat-plant's types, …). The tagged tables
-//! (`[trajectory]`, `[heading]`, `[simulation.wind]`) stay tables here: the `validate` module
-//! reads their `kind` and then the kind's own struct, so that errors keep naming the key.
+//! (`[trajectory]`, `[heading]`) and `[simulation]` (which holds the tagged `wind`) stay tables
+//! here: the `validate` module reads their `kind` and then the kind's own struct, so that errors
+//! keep naming the key.
 
 use serde::Deserialize;
 
-use crate::{CampaignSpec, InitialError, ModelSpec, OutputSpec, SimulationSpec};
+use crate::{CampaignSpec, InitialError, ModelSpec, OutputSpec};
 
 /// The whole file.
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -23,7 +24,7 @@ pub(crate) struct ScenarioFile {
     pub initial_error: Option<InitialError>,
     pub controller: Option<aerobat_control::ControllerConfig>,
     pub model: Option<ModelSpec>,
-    pub simulation: Option<SimulationSpec>,
+    pub simulation: Option<toml::Table>,
     pub campaign: Option<CampaignSpec>,
     pub output: Option<OutputSpec>,
 }

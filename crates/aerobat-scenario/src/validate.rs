@@ -7,11 +7,12 @@
 use aerobat_control::{ControllerConfig, ControllerConfigError};
 use aerobat_core::config::{ConfigError, direction, finite, non_negative, positive, short, vector};
 use aerobat_flat::config::{HeadingConfig, TrajectoryConfig};
-use aerobat_plant::config::WindConfig;
+use aerobat_plant::config::{WindConfig, check_gravity};
 use aerobat_sim::SimError;
 use nalgebra::Vector3;
 use serde::de::DeserializeOwned;
 
+use super::error::humanize;
 use super::raw;
 use super::{CampaignSpec, InitialError, Scenario, ScenarioError, SimulationSpec};
 
@@ -20,11 +21,6 @@ pub(crate) const DEFAULT_NAME: &str = "scenario";
 
 /// The largest number of integration steps a scenario may ask for.
 pub const MAX_STEPS: f64 = 1e8;
-
-/// The largest gravity a scenario may set, m/s² (about 100 g): beyond it the reference's
-/// r̈_R − g and the vehicle's weight leave the range where a flight means anything (gravity
-/// −1e308 overflowed in planning and was blamed on the trajectory).
-pub const MAX_GRAVITY: f64 = 1e3;
 
 type Result<T> = core::result::Result<T, ScenarioError>;
 
@@ -106,42 +102,56 @@ fn part<T: DeserializeOwned, S: DeserializeOwned>(
     t: toml::Table,
 ) -> Result<S> {
     let copy = t.clone();
-    serde_path_to_error::deserialize(toml::Value::Table(t)).map_err(|e| {
-        let message = e.inner().message().to_string();
-        if let Some((field, allowed)) = message
-            .strip_prefix("unknown field `")
-            .and_then(|r| r.split_once('`'))
-        {
-            let wrong_type = kinds::<T>().split(", ").find_map(|other| {
-                let m = probe::<T>(other, copy.get(field).map(|v| (field, v)));
-                let read = !m.is_empty()
-                    && !m.starts_with("unknown field")
-                    && !m.starts_with("missing field");
-                read.then(|| key_error(path, field, crate::error::humanize(&m)))
-            });
-            let allowed = serde_list(
-                allowed
-                    .trim_start_matches(", expected ")
-                    .trim_start_matches(", "),
-            );
-            let not_used = format!("not used by kind \"{kind}\"; its keys are: {allowed}");
-            return wrong_type.unwrap_or_else(|| key_error(path, field, not_used));
-        }
-        if let Some(field) = message
-            .strip_prefix("missing field `")
-            .and_then(|f| f.strip_suffix('`'))
-        {
-            return key_error(path, field, format!("missing; kind \"{kind}\" needs it"));
-        }
-        let inner = e.path().to_string();
-        let key = if inner == "." { String::new() } else { inner };
-        ScenarioError::Key {
-            path: format!("{path}.{key}")
-                .trim_end_matches('.')
-                .replace(".[", "["),
-            message: crate::error::humanize(&message),
-        }
-    })
+    let e = match serde_path_to_error::deserialize(toml::Value::Table(t)) {
+        Ok(s) => return Ok(s),
+        Err(e) => e,
+    };
+    let message = e.inner().message();
+    if let Some((field, allowed)) = message
+        .strip_prefix("unknown field `")
+        .and_then(|r| r.split_once('`'))
+    {
+        let wrong_type = kinds::<T>().split(", ").find_map(|other| {
+            let m = probe::<T>(other, copy.get(field).map(|v| (field, v)));
+            let read =
+                !m.is_empty() && !m.starts_with("unknown field") && !m.starts_with("missing field");
+            read.then(|| key_error(path, field, humanize(&m)))
+        });
+        let allowed = serde_list(
+            allowed
+                .trim_start_matches(", expected ")
+                .trim_start_matches(", "),
+        );
+        let not_used = format!("not used by kind \"{kind}\"; its keys are: {allowed}");
+        return Err(wrong_type.unwrap_or_else(|| key_error(path, field, not_used)));
+    }
+    if let Some(field) = message
+        .strip_prefix("missing field `")
+        .and_then(|f| f.strip_suffix('`'))
+    {
+        return Err(key_error(
+            path,
+            field,
+            format!("missing; kind \"{kind}\" needs it"),
+        ));
+    }
+    Err(path_error(path, &e))
+}
+
+/// The table at `path` as the struct `S`, an error naming its key inside `path`.
+fn section<S: DeserializeOwned>(path: &str, t: toml::Table) -> Result<S> {
+    serde_path_to_error::deserialize(toml::Value::Table(t)).map_err(|e| path_error(path, &e))
+}
+
+fn path_error(path: &str, e: &serde_path_to_error::Error<toml::de::Error>) -> ScenarioError {
+    let inner = e.path().to_string();
+    let key = if inner == "." { String::new() } else { inner };
+    ScenarioError::Key {
+        path: format!("{path}.{key}")
+            .trim_end_matches('.')
+            .replace(".[", "["),
+        message: humanize(e.inner().message()),
+    }
 }
 
 /// Whether `n` may name a scenario (and so its output folder): non-empty, letters, digits, '-',
@@ -341,28 +351,16 @@ pub(crate) fn sim_error(err: &SimError) -> ScenarioError {
     }
 }
 
-fn simulation(mut s: SimulationSpec) -> Result<SimulationSpec> {
+fn simulation(mut t: toml::Table) -> Result<SimulationSpec> {
     let p = "simulation";
+    let table = t.remove("wind").map(toml::Value::try_into).transpose();
+    let table = table.map_err(|e| key_error(p, "wind", humanize(e.message())))?;
+    let mut s: SimulationSpec = section(p, t)?;
     s.sim_config(s.dt, 0.0, 0.0)
         .validate()
         .map_err(|e| sim_error(&e))?;
-    let g = vector("gravity", &s.gravity).map_err(at(p))?;
-    // The largest component first: the norm of (0, 0, -1e308) overflows.
-    let size = if g.amax() > MAX_GRAVITY {
-        g.amax()
-    } else {
-        g.norm()
-    };
-    if !(size <= MAX_GRAVITY) {
-        return invalid(
-            &join(p, "gravity"),
-            format!(
-                "|g| must be at most {MAX_GRAVITY} m/s² (about 100 g), got {} m/s²",
-                short(size)
-            ),
-        );
-    }
-    s.wind = wind(s.wind_table.take().unwrap_or_default())?;
+    check_gravity("gravity", &s.gravity).map_err(at(p))?;
+    s.wind = wind(table.unwrap_or_default())?;
     Ok(s)
 }
 

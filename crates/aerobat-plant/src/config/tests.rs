@@ -281,3 +281,21 @@ mod file_form {
         );
     }
 }
+
+#[test]
+fn gravity_is_finite_and_at_most_about_100_g() {
+    let g = Vector3::new(0.0, 0.0, -9.81);
+    assert_eq!(check_gravity("gravity", &g), Ok(g));
+    let nan = Vector3::new(0.0, f64::NAN, -9.81);
+    assert_eq!(
+        check_gravity("gravity", &nan).unwrap_err().key,
+        "gravity[1]"
+    );
+    let huge = Vector3::new(0.0, 0.0, -(MAX_GRAVITY + 1.0));
+    assert!(
+        check_gravity("g", &huge)
+            .unwrap_err()
+            .reason
+            .contains("at most 1000")
+    );
+}
