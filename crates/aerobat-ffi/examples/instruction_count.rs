@@ -71,7 +71,9 @@ fn main() -> ExitCode {
             let mut sum = 0.0;
             for k in 0..calls {
                 let (x, r) = &pool[k % POOL];
-                let out = law.evaluate(r.t, black_box(x), &z, black_box(r)).expect("regular");
+                let out = law
+                    .evaluate(r.t, black_box(x), &z, black_box(r))
+                    .expect("regular");
                 sum += out.wrench.thrust;
             }
             black_box(sum);
