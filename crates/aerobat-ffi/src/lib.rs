@@ -26,7 +26,8 @@ mod types;
 
 pub use types::*;
 
-use aerobat_core::{DiagnosticsOf, ReferenceOrder, ReferenceSampleOf, RigidBodyStateOf};
+use aerobat_control::RateCommandOf;
+use aerobat_core::{DiagnosticsOf, ReferenceOrder, ReferenceSampleOf, RigidBodyStateOf, WrenchOf};
 use nalgebra::{Matrix3, Matrix4, Rotation3, Vector3, Vector4};
 
 use controller::{AbiScalar, Failure, Inner, matrix3};
@@ -140,8 +141,28 @@ trait DiagnosticsOutput {
     fn failed(margin: f64) -> Self;
 }
 
+/// A C wrench (thrust, body torque) of one scalar.
+trait WrenchOutput {
+    type T: AbiScalar;
+    fn of(w: &WrenchOf<Self::T>) -> Self;
+}
+
+/// A C rate-loop command of one scalar.
+trait RateOutput {
+    type T: AbiScalar;
+    fn of(c: &RateCommandOf<Self::T>) -> Self;
+}
+
+/// A C factored rotor allocation of one scalar.
+trait AllocationMemory {
+    type T: AbiScalar;
+    fn rotor_from_wrench(&self) -> &[Self::T; 16];
+    /// Stores the inverse computed in double, rounded to the scalar.
+    fn store(&mut self, rotor_from_wrench: &[f64; 16]);
+}
+
 macro_rules! abi_structs {
-    ($t:ty, $state:ty, $reference:ty, $diagnostics:ty) => {
+    ($t:ty, $state:ty, $reference:ty, $diagnostics:ty, $wrench:ty, $rates:ty, $allocation:ty) => {
         impl StateInput for $state {
             type T = $t;
             fn to_state(&self) -> Result<RigidBodyStateOf<$t>, AerobatStatus> {
@@ -199,15 +220,58 @@ macro_rules! abi_structs {
                 }
             }
         }
+
+        impl WrenchOutput for $wrench {
+            type T = $t;
+            fn of(w: &WrenchOf<$t>) -> Self {
+                Self {
+                    thrust: w.thrust,
+                    torque_body: w.torque_body.into(),
+                }
+            }
+        }
+
+        impl RateOutput for $rates {
+            type T = $t;
+            fn of(c: &RateCommandOf<$t>) -> Self {
+                Self {
+                    thrust: c.thrust,
+                    omega_body: c.omega_body.into(),
+                    omega_dot_body: c.omega_dot_body.into(),
+                }
+            }
+        }
+
+        impl AllocationMemory for $allocation {
+            type T = $t;
+            fn rotor_from_wrench(&self) -> &[$t; 16] {
+                &self.rotor_from_wrench
+            }
+            fn store(&mut self, rotor_from_wrench: &[f64; 16]) {
+                self.rotor_from_wrench =
+                    rotor_from_wrench.map(<$t as aerobat_core::Real>::from_f64);
+            }
+        }
     };
 }
 
-abi_structs!(f64, AerobatState, AerobatReference, AerobatDiagnostics);
+abi_structs!(
+    f64,
+    AerobatState,
+    AerobatReference,
+    AerobatDiagnostics,
+    AerobatWrench,
+    AerobatRateCommand,
+    AerobatAllocation
+);
 abi_structs!(
     f32,
     AerobatStateF32,
     AerobatReferenceF32,
-    AerobatDiagnosticsF32
+    AerobatDiagnosticsF32,
+    AerobatWrenchF32,
+    AerobatRateCommandF32,
+    AerobatAllocationF32
 );
 
 /// Writes `value` to `p` unless `p` is NULL.
@@ -326,6 +390,170 @@ where
     match result {
         Ok(()) => AEROBAT_STATUS_OK,
         Err(s) => s,
+    }
+}
+
+/// The body of the `evaluate` functions: the wrench to `wrench`.
+///
+/// # Safety
+/// As `aerobat_controller_evaluate`.
+unsafe fn evaluate_wrench<M, X, R, D, W>(
+    controller: *mut M,
+    x: *const X,
+    r: *const R,
+    wrench: *mut W,
+    diagnostics: *mut D,
+) -> AerobatStatus
+where
+    M: ControllerMemory,
+    X: StateInput<T = M::T>,
+    R: ReferenceInput<T = M::T>,
+    D: DiagnosticsOutput<T = M::T>,
+    W: WrenchOutput<T = M::T>,
+{
+    if wrench.is_null() {
+        return AEROBAT_STATUS_NULL_POINTER;
+    }
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        evaluate_with(
+            controller,
+            x,
+            r,
+            diagnostics,
+            |inner, x, r| inner.evaluate(x, r),
+            |w| {
+                write_optional(wrench, W::of(&w));
+                Ok(())
+            },
+        )
+    }
+}
+
+/// The body of the `evaluate_rotors` functions: the wrench through `allocation` into the 4
+/// rotor forces at `rotor_forces`.
+///
+/// # Safety
+/// As `aerobat_controller_evaluate_rotors`.
+unsafe fn evaluate_rotors<M, X, R, D, A>(
+    controller: *mut M,
+    x: *const X,
+    r: *const R,
+    allocation: *const A,
+    rotor_forces: *mut M::T,
+    diagnostics: *mut D,
+) -> AerobatStatus
+where
+    M: ControllerMemory,
+    X: StateInput<T = M::T>,
+    R: ReferenceInput<T = M::T>,
+    D: DiagnosticsOutput<T = M::T>,
+    A: AllocationMemory<T = M::T>,
+{
+    if rotor_forces.is_null() {
+        return AEROBAT_STATUS_NULL_POINTER;
+    }
+    // SAFETY: the caller's promise.
+    let allocation = match unsafe { read(allocation) } {
+        Ok(a) => a,
+        Err(s) => return s,
+    };
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        evaluate_with(
+            controller,
+            x,
+            r,
+            diagnostics,
+            |inner, x, r| inner.evaluate(x, r),
+            |w| {
+                let f = forces_through(allocation.rotor_from_wrench(), w.thrust, &w.torque_body);
+                // SAFETY: the caller provides 4 scalars at `rotor_forces` (non-NULL: checked).
+                core::slice::from_raw_parts_mut(rotor_forces, 4).copy_from_slice(f.as_slice());
+                Ok(())
+            },
+        )
+    }
+}
+
+/// The body of the `evaluate_rates` functions: the rate-loop command to `command`.
+///
+/// # Safety
+/// As `aerobat_controller_evaluate_rates`.
+unsafe fn evaluate_rates<M, X, R, D, C>(
+    controller: *mut M,
+    x: *const X,
+    r: *const R,
+    command: *mut C,
+    diagnostics: *mut D,
+) -> AerobatStatus
+where
+    M: ControllerMemory,
+    X: StateInput<T = M::T>,
+    R: ReferenceInput<T = M::T>,
+    D: DiagnosticsOutput<T = M::T>,
+    C: RateOutput<T = M::T>,
+{
+    if command.is_null() {
+        return AEROBAT_STATUS_NULL_POINTER;
+    }
+    // SAFETY: forwarded from the caller.
+    unsafe {
+        evaluate_with(
+            controller,
+            x,
+            r,
+            diagnostics,
+            |inner, x, r| inner.evaluate_rates(x, r),
+            |c| {
+                write_optional(command, C::of(&c));
+                Ok(())
+            },
+        )
+    }
+}
+
+/// The body of the `advance` functions.
+///
+/// # Safety
+/// As `aerobat_controller_advance`.
+unsafe fn advance<M: ControllerMemory>(controller: *mut M, period: M::T) -> AerobatStatus {
+    // SAFETY: the caller's promise.
+    match unsafe { inner_mut(controller) } {
+        Ok(inner) => inner.advance(period),
+        Err(s) => s,
+    }
+}
+
+/// The body of the `allocation_create` functions: `wrench_from_rotor` (16 scalars, row-major)
+/// factored in double, the inverse and the margin rounded to the scalar.
+///
+/// # Safety
+/// As `aerobat_allocation_create`.
+unsafe fn allocation_create<A: AllocationMemory>(
+    wrench_from_rotor: *const A::T,
+    allocation: *mut A,
+    margin: *mut A::T,
+) -> AerobatStatus {
+    // SAFETY: the caller's promise.
+    let (a, out) = match unsafe { (wrench_from_rotor.is_null(), allocation.as_mut()) } {
+        // SAFETY: the caller provides 16 scalars at `wrench_from_rotor` (non-NULL).
+        (false, Some(out)) => (
+            Matrix4::from_row_slice(unsafe { core::slice::from_raw_parts(wrench_from_rotor, 16) })
+                .map(<A::T as aerobat_core::Real>::to_f64),
+            out,
+        ),
+        _ => return AEROBAT_STATUS_NULL_POINTER,
+    };
+    let (inverse, m) = factor_allocation(&a);
+    // SAFETY: the caller's promise.
+    unsafe { write_optional(margin, <A::T as aerobat_core::Real>::from_f64(m)) };
+    match inverse {
+        Ok(inverse) => {
+            out.store(&inverse);
+            AEROBAT_STATUS_OK
+        }
+        Err(status) => status,
     }
 }
 
@@ -457,29 +685,8 @@ pub unsafe extern "C" fn aerobat_controller_evaluate(
     wrench: *mut AerobatWrench,
     diagnostics: *mut AerobatDiagnostics,
 ) -> AerobatStatus {
-    if wrench.is_null() {
-        return AEROBAT_STATUS_NULL_POINTER;
-    }
     // SAFETY: forwarded from the caller.
-    unsafe {
-        evaluate_with(
-            controller,
-            x,
-            r,
-            diagnostics,
-            |inner, x, r| inner.evaluate(x, r),
-            |w| {
-                write_optional(
-                    wrench,
-                    AerobatWrench {
-                        thrust: w.thrust,
-                        torque_body: w.torque_body.into(),
-                    },
-                );
-                Ok(())
-            },
-        )
-    }
+    unsafe { evaluate_wrench(controller, x, r, wrench, diagnostics) }
 }
 
 /// As `aerobat_controller_evaluate`, with the wrench turned into the 4 rotor forces (N) of
@@ -497,30 +704,8 @@ pub unsafe extern "C" fn aerobat_controller_evaluate_rotors(
     rotor_forces: *mut f64,
     diagnostics: *mut AerobatDiagnostics,
 ) -> AerobatStatus {
-    if rotor_forces.is_null() {
-        return AEROBAT_STATUS_NULL_POINTER;
-    }
-    // SAFETY: the caller's promise.
-    let allocation = match unsafe { read(allocation) } {
-        Ok(a) => a,
-        Err(s) => return s,
-    };
     // SAFETY: forwarded from the caller.
-    unsafe {
-        evaluate_with(
-            controller,
-            x,
-            r,
-            diagnostics,
-            |inner, x, r| inner.evaluate(x, r),
-            |w| {
-                let f = forces_through(&allocation.rotor_from_wrench, w.thrust, &w.torque_body);
-                // SAFETY: the caller provides 4 doubles at `rotor_forces` (non-NULL: checked).
-                core::slice::from_raw_parts_mut(rotor_forces, 4).copy_from_slice(f.as_slice());
-                Ok(())
-            },
-        )
-    }
+    unsafe { evaluate_rotors(controller, x, r, allocation, rotor_forces, diagnostics) }
 }
 
 /// As `aerobat_controller_evaluate`, as a rate-loop command: collective thrust, the body-rate
@@ -537,30 +722,8 @@ pub unsafe extern "C" fn aerobat_controller_evaluate_rates(
     command: *mut AerobatRateCommand,
     diagnostics: *mut AerobatDiagnostics,
 ) -> AerobatStatus {
-    if command.is_null() {
-        return AEROBAT_STATUS_NULL_POINTER;
-    }
     // SAFETY: forwarded from the caller.
-    unsafe {
-        evaluate_with(
-            controller,
-            x,
-            r,
-            diagnostics,
-            |inner, x, r| inner.evaluate_rates(x, r),
-            |c| {
-                write_optional(
-                    command,
-                    AerobatRateCommand {
-                        thrust: c.thrust,
-                        omega_body: c.omega_body.into(),
-                        omega_dot_body: c.omega_dot_body.into(),
-                    },
-                );
-                Ok(())
-            },
-        )
-    }
+    unsafe { evaluate_rates(controller, x, r, command, diagnostics) }
 }
 
 /// Advances the controller's state over the control period `period` (s) with the output of
@@ -575,11 +738,8 @@ pub unsafe extern "C" fn aerobat_controller_advance(
     controller: *mut AerobatController,
     period: f64,
 ) -> AerobatStatus {
-    // SAFETY: the caller's promise.
-    match unsafe { inner_mut(controller) } {
-        Ok(inner) => inner.advance(period),
-        Err(s) => s,
-    }
+    // SAFETY: forwarded from the caller.
+    unsafe { advance(controller, period) }
 }
 
 /// Factors the rotor allocation `wrench_from_rotor` (row-major 4 × 4: (thrust N, τₓ, τ_y, τ_z
@@ -596,25 +756,8 @@ pub unsafe extern "C" fn aerobat_allocation_create(
     allocation: *mut AerobatAllocation,
     margin: *mut f64,
 ) -> AerobatStatus {
-    // SAFETY: the caller's promise.
-    let (a, out) = match unsafe { (wrench_from_rotor.is_null(), allocation.as_mut()) } {
-        // SAFETY: the caller provides 16 doubles at `wrench_from_rotor` (non-NULL).
-        (false, Some(out)) => (
-            Matrix4::from_row_slice(unsafe { core::slice::from_raw_parts(wrench_from_rotor, 16) }),
-            out,
-        ),
-        _ => return AEROBAT_STATUS_NULL_POINTER,
-    };
-    let (inverse, m) = factor_allocation(&a);
-    // SAFETY: the caller's promise.
-    unsafe { write_optional(margin, m) };
-    match inverse {
-        Ok(inverse) => {
-            out.rotor_from_wrench = inverse;
-            AEROBAT_STATUS_OK
-        }
-        Err(status) => status,
-    }
+    // SAFETY: forwarded from the caller.
+    unsafe { allocation_create(wrench_from_rotor, allocation, margin) }
 }
 
 /// As `aerobat_controller_create`, for a single-precision controller: the law is designed in
@@ -660,29 +803,8 @@ pub unsafe extern "C" fn aerobat_controller_evaluate_f32(
     wrench: *mut AerobatWrenchF32,
     diagnostics: *mut AerobatDiagnosticsF32,
 ) -> AerobatStatus {
-    if wrench.is_null() {
-        return AEROBAT_STATUS_NULL_POINTER;
-    }
     // SAFETY: forwarded from the caller.
-    unsafe {
-        evaluate_with(
-            controller,
-            x,
-            r,
-            diagnostics,
-            |inner, x, r| inner.evaluate(x, r),
-            |w| {
-                write_optional(
-                    wrench,
-                    AerobatWrenchF32 {
-                        thrust: w.thrust,
-                        torque_body: w.torque_body.into(),
-                    },
-                );
-                Ok(())
-            },
-        )
-    }
+    unsafe { evaluate_wrench(controller, x, r, wrench, diagnostics) }
 }
 
 /// As `aerobat_controller_evaluate_rotors`, in float, through an allocation made by
@@ -700,30 +822,8 @@ pub unsafe extern "C" fn aerobat_controller_evaluate_rotors_f32(
     rotor_forces: *mut f32,
     diagnostics: *mut AerobatDiagnosticsF32,
 ) -> AerobatStatus {
-    if rotor_forces.is_null() {
-        return AEROBAT_STATUS_NULL_POINTER;
-    }
-    // SAFETY: the caller's promise.
-    let allocation = match unsafe { read(allocation) } {
-        Ok(a) => a,
-        Err(s) => return s,
-    };
     // SAFETY: forwarded from the caller.
-    unsafe {
-        evaluate_with(
-            controller,
-            x,
-            r,
-            diagnostics,
-            |inner, x, r| inner.evaluate(x, r),
-            |w| {
-                let f = forces_through(&allocation.rotor_from_wrench, w.thrust, &w.torque_body);
-                // SAFETY: the caller provides 4 floats at `rotor_forces` (non-NULL: checked).
-                core::slice::from_raw_parts_mut(rotor_forces, 4).copy_from_slice(f.as_slice());
-                Ok(())
-            },
-        )
-    }
+    unsafe { evaluate_rotors(controller, x, r, allocation, rotor_forces, diagnostics) }
 }
 
 /// As `aerobat_controller_evaluate_rates`, in float.
@@ -738,30 +838,8 @@ pub unsafe extern "C" fn aerobat_controller_evaluate_rates_f32(
     command: *mut AerobatRateCommandF32,
     diagnostics: *mut AerobatDiagnosticsF32,
 ) -> AerobatStatus {
-    if command.is_null() {
-        return AEROBAT_STATUS_NULL_POINTER;
-    }
     // SAFETY: forwarded from the caller.
-    unsafe {
-        evaluate_with(
-            controller,
-            x,
-            r,
-            diagnostics,
-            |inner, x, r| inner.evaluate_rates(x, r),
-            |c| {
-                write_optional(
-                    command,
-                    AerobatRateCommandF32 {
-                        thrust: c.thrust,
-                        omega_body: c.omega_body.into(),
-                        omega_dot_body: c.omega_dot_body.into(),
-                    },
-                );
-                Ok(())
-            },
-        )
-    }
+    unsafe { evaluate_rates(controller, x, r, command, diagnostics) }
 }
 
 /// As `aerobat_controller_advance`, in float.
@@ -773,11 +851,8 @@ pub unsafe extern "C" fn aerobat_controller_advance_f32(
     controller: *mut AerobatControllerF32,
     period: f32,
 ) -> AerobatStatus {
-    // SAFETY: the caller's promise.
-    match unsafe { inner_mut(controller) } {
-        Ok(inner) => inner.advance(period),
-        Err(s) => s,
-    }
+    // SAFETY: forwarded from the caller.
+    unsafe { advance(controller, period) }
 }
 
 /// As `aerobat_allocation_create` for the float controller: `wrench_from_rotor` (row-major
@@ -792,26 +867,8 @@ pub unsafe extern "C" fn aerobat_allocation_create_f32(
     allocation: *mut AerobatAllocationF32,
     margin: *mut f32,
 ) -> AerobatStatus {
-    // SAFETY: the caller's promise.
-    let (a, out) = match unsafe { (wrench_from_rotor.is_null(), allocation.as_mut()) } {
-        // SAFETY: the caller provides 16 floats at `wrench_from_rotor` (non-NULL).
-        (false, Some(out)) => (
-            Matrix4::from_row_slice(unsafe { core::slice::from_raw_parts(wrench_from_rotor, 16) })
-                .map(f64::from),
-            out,
-        ),
-        _ => return AEROBAT_STATUS_NULL_POINTER,
-    };
-    let (inverse, m) = factor_allocation(&a);
-    // SAFETY: the caller's promise.
-    unsafe { write_optional(margin, m as f32) };
-    match inverse {
-        Ok(inverse) => {
-            out.rotor_from_wrench = inverse.map(|v| v as f32);
-            AEROBAT_STATUS_OK
-        }
-        Err(status) => status,
-    }
+    // SAFETY: forwarded from the caller.
+    unsafe { allocation_create(wrench_from_rotor, allocation, margin) }
 }
 
 /// A static, NUL-terminated English description of `status`.
