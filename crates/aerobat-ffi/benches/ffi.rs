@@ -150,75 +150,45 @@ fn bench_ffi(c: &mut Criterion) {
         }
     }
     let mut group = c.benchmark_group("ffi/evaluate");
-    let mut i = 0usize;
+    // SAFETY (every call below): valid pointers to live values, as above.
     group.bench_function("f64", |b| {
-        b.iter(|| {
-            i = (i + 1) & (POOL - 1);
-            let (x, r) = &pool[i];
-            // SAFETY: as above.
-            unsafe {
-                aerobat_controller_evaluate(
-                    &mut *double,
-                    black_box(x),
-                    black_box(r),
-                    &mut wrench,
-                    null,
-                )
-            }
-        });
+        cycle(b, &pool, |x, r| unsafe {
+            aerobat_controller_evaluate(&mut *double, x, r, &mut wrench, null)
+        })
     });
     group.bench_function("f32", |b| {
-        b.iter(|| {
-            i = (i + 1) & (POOL - 1);
-            let (x, r) = &single[i];
-            // SAFETY: as above.
-            unsafe {
-                aerobat_controller_evaluate_f32(
-                    &mut *float,
-                    black_box(x),
-                    black_box(r),
-                    &mut wrench_f32,
-                    null_f32,
-                )
-            }
-        });
+        cycle(b, &single, |x, r| unsafe {
+            aerobat_controller_evaluate_f32(&mut *float, x, r, &mut wrench_f32, null_f32)
+        })
     });
     group.finish();
     let mut group = c.benchmark_group("ffi/evaluate_rates");
     group.bench_function("f64", |b| {
-        b.iter(|| {
-            i = (i + 1) & (POOL - 1);
-            let (x, r) = &pool[i];
-            // SAFETY: as above.
-            unsafe {
-                aerobat_controller_evaluate_rates(
-                    &mut *double,
-                    black_box(x),
-                    black_box(r),
-                    &mut rates,
-                    null,
-                )
-            }
-        });
+        cycle(b, &pool, |x, r| unsafe {
+            aerobat_controller_evaluate_rates(&mut *double, x, r, &mut rates, null)
+        })
     });
     group.bench_function("f32", |b| {
-        b.iter(|| {
-            i = (i + 1) & (POOL - 1);
-            let (x, r) = &single[i];
-            // SAFETY: as above.
-            unsafe {
-                aerobat_controller_evaluate_rates_f32(
-                    &mut *float,
-                    black_box(x),
-                    black_box(r),
-                    &mut rates_f32,
-                    null_f32,
-                )
-            }
-        });
+        cycle(b, &single, |x, r| unsafe {
+            aerobat_controller_evaluate_rates_f32(&mut *float, x, r, &mut rates_f32, null_f32)
+        })
     });
     group.finish();
     black_box((wrench, wrench_f32, rates, rates_f32));
+}
+
+/// Times `call` on the pool's entries in turn (so that nothing is constant-folded).
+fn cycle<X, R>(
+    b: &mut criterion::Bencher<'_>,
+    pool: &[(X, R)],
+    mut call: impl FnMut(&X, &R) -> AerobatStatus,
+) {
+    let mut i = 0usize;
+    b.iter(|| {
+        i = (i + 1) & (POOL - 1);
+        let (x, r) = &pool[i];
+        call(black_box(x), black_box(r))
+    });
 }
 
 /// `aerobat_config_default(law)`.
