@@ -80,10 +80,12 @@ fn configure(base: &ControllerConfig, kind: ControllerKind, variant: Variant) ->
 fn fly(scenario: &Scenario, kind: ControllerKind, variant: Variant, mismatch: bool) -> Outcome {
     let mut scenario = scenario.clone();
     scenario.controller = configure(&scenario.controller, kind, variant);
-    scenario.model = mismatch.then(|| ModelSpec {
-        mass: scenario.vehicle.mass / 1.2,
-        inertia: scenario.vehicle.inertia / 1.3,
-    });
+    if mismatch {
+        scenario.model = ModelSpec {
+            mass: Some(scenario.vehicle.mass / 1.2),
+            inertia: Some(scenario.vehicle.inertia / 1.3),
+        };
+    }
     let prepared = match Prepared::new(scenario, Overrides::default()) {
         Ok(prepared) => prepared,
         Err(e) => return Outcome::Stopped(format!("refused: {e}")),

@@ -456,14 +456,10 @@ pub mod inertia {
 
     const SHAPE: &str = "must be [Ixx, Iyy, Izz] (kg·m²) or a 3x3 matrix [[..], [..], [..]]";
 
-    /// An inertia as a value of its own (e.g. `Option<Inertia>` for an optional key).
-    #[derive(Debug, Clone, Copy, PartialEq)]
-    pub struct Inertia(pub Matrix3<f64>);
-
-    impl<'de> serde::Deserialize<'de> for Inertia {
-        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-            deserialize(d).map(Inertia)
-        }
+    /// Reads either form into `Some`, for an optional key
+    /// (`#[serde(default, deserialize_with = "aerobat_plant::config::inertia::some")]`).
+    pub fn some<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Matrix3<f64>>, D::Error> {
+        deserialize(d).map(Some)
     }
 
     /// One entry of the list: a number (diagonal form) or a row (matrix form).

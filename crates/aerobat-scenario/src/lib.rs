@@ -41,10 +41,9 @@ use aerobat_core::RigidBodyParams;
 use aerobat_core::config::{ConfigError, brief, brief_vector};
 use aerobat_flat::config::{HeadingConfig, TrajectoryConfig};
 use aerobat_plant::VehicleSpec;
-use aerobat_plant::config::inertia::Inertia;
 use aerobat_plant::config::{WindConfig, mass_properties};
 use aerobat_sim::{Integrator, NoiseConfig};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 pub use aerobat_control::{ControllerConfig, ControllerKind, Pole};
 pub use aerobat_plant::config::MASS_RANGE_KG;
@@ -100,13 +99,14 @@ pub struct ModelSpec {
     /// kg.
     pub mass: Option<f64>,
     /// kg·m², `[Ixx, Iyy, Izz]` or a 3×3 matrix.
-    pub inertia: Option<Inertia>,
+    #[serde(deserialize_with = "aerobat_plant::config::inertia::some")]
+    pub inertia: Option<Matrix3<f64>>,
 }
 
 impl ModelSpec {
     /// The model's mass properties, checked as a vehicle's are (keys `mass`, `inertia`).
     pub fn params(&self, vehicle: &VehicleSpec) -> Result<RigidBodyParams, ConfigError> {
-        let inertia = self.inertia.map_or(vehicle.inertia, |i| i.0);
+        let inertia = self.inertia.unwrap_or(vehicle.inertia);
         mass_properties(self.mass.unwrap_or(vehicle.mass), &inertia)
     }
 }
