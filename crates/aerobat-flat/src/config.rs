@@ -63,6 +63,14 @@ pub enum TrajectoryConfig {
 }
 
 /// `hover`: hold `position`.
+///
+/// # Example
+/// ```
+/// use aerobat_flat::config::{HoverConfig, TrajectoryConfig};
+/// let hover = TrajectoryConfig::Hover(HoverConfig::default());
+/// assert_eq!(hover.build()?.position_jet(3.0)[0].z, 1.0);
+/// # Ok::<(), aerobat_core::config::ConfigError>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -85,6 +93,16 @@ impl Default for HoverConfig {
 
 /// `line`: from `start` to `end` (required), leaving at `start_time` and arriving
 /// `move_duration` later, at rest at both ends.
+///
+/// # Example
+/// ```
+/// use aerobat_flat::config::{LineConfig, TrajectoryConfig};
+/// use aerobat_flat::nalgebra::Vector3;
+/// let line = LineConfig { start: Vector3::zeros(), end: Vector3::x(), start_time: 0.0, move_duration: 2.0, slowdown: None };
+/// let end = TrajectoryConfig::Line(line).build()?.position_jet(2.0)[0];
+/// assert!((end - Vector3::x()).norm() < 1e-12);
+/// # Ok::<(), aerobat_core::config::ConfigError>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
@@ -120,6 +138,13 @@ fn five() -> f64 {
 }
 
 /// `circle`: radius and speed in the plane through `center` with normal `normal`.
+///
+/// # Example
+/// ```
+/// use aerobat_flat::config::CircleConfig;
+/// let c = CircleConfig::default();
+/// assert_eq!((c.radius, c.speed), (1.0, 1.0));
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -151,6 +176,12 @@ impl Default for CircleConfig {
 }
 
 /// `loop`: a vertical loop; the defaults are [`Circle::default_vertical_loop`]'s.
+///
+/// # Example
+/// ```
+/// use aerobat_flat::config::LoopConfig;
+/// assert_eq!(LoopConfig::default().centripetal_acceleration, 2.0 * aerobat_flat::STANDARD_GRAVITY);
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -179,6 +210,12 @@ impl Default for LoopConfig {
 
 /// `barrel-roll`: a helix of `radius` about the line through `axis_point` along `direction`;
 /// the defaults are [`BarrelRoll::default`]'s.
+///
+/// # Example
+/// ```
+/// use aerobat_flat::config::BarrelRollConfig;
+/// assert_eq!(BarrelRollConfig::default().forward_speed, 3.0);
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -213,6 +250,12 @@ impl Default for BarrelRollConfig {
 }
 
 /// `figure-eight`: the defaults are [`FigureEight::default`]'s.
+///
+/// # Example
+/// ```
+/// use aerobat_flat::config::FigureEightConfig;
+/// assert_eq!(FigureEightConfig::default().period, 8.0);
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -240,6 +283,14 @@ impl Default for FigureEightConfig {
 }
 
 /// `cycloid`: the defaults are the paper's ([`PaperCycloid::default`]).
+///
+/// # Example
+/// ```
+/// use aerobat_flat::config::{CycloidConfig, TrajectoryConfig};
+/// let paper = TrajectoryConfig::Cycloid(CycloidConfig::default());
+/// assert_eq!(paper.build()?.time_span(), (0.0, 15.0));
+/// # Ok::<(), aerobat_core::config::ConfigError>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -281,6 +332,18 @@ impl Default for CycloidConfig {
 /// `waypoints`: minimum snap through `points` (required, at least 2), timed by explicit
 /// `durations` (one per segment) or else by the limits `max_speed`, `max_acceleration`
 /// (defaults [`DEFAULT_WAYPOINT_LIMITS`]), not both; `closed` returns to the first point.
+///
+/// # Example
+/// ```
+/// use aerobat_flat::config::{TrajectoryConfig, WaypointsConfig};
+/// use aerobat_flat::nalgebra::Vector3;
+/// let w = WaypointsConfig {
+///     points: vec![Vector3::zeros(), Vector3::new(2.0, 0.0, 0.0)],
+///     max_speed: None, max_acceleration: None, durations: Some(vec![3.0]), closed: false, slowdown: None,
+/// };
+/// assert_eq!(TrajectoryConfig::Waypoints(w).build()?.time_span(), (0.0, 3.0));
+/// # Ok::<(), aerobat_core::config::ConfigError>(())
+/// ```
 #[cfg(feature = "min-snap")]
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
@@ -676,12 +739,23 @@ impl Default for HeadingConfig {
 }
 
 /// `velocity`: no keys.
+///
+/// # Example
+/// ```
+/// use aerobat_flat::config::{HeadingConfig, VelocityHeadingConfig};
+/// assert_eq!(HeadingConfig::Velocity(VelocityHeadingConfig {}), HeadingConfig::default());
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct VelocityHeadingConfig {}
 
 /// `fixed`: the heading direction.
+///
+/// # Example
+/// ```
+/// assert_eq!(aerobat_flat::config::FixedHeadingConfig::default().direction.x, 1.0);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -700,6 +774,14 @@ impl Default for FixedHeadingConfig {
 }
 
 /// `minimal-rotation`: the initial heading direction.
+///
+/// # Example
+/// ```
+/// use aerobat_flat::config::{HeadingConfig, MinimalRotationHeadingConfig};
+/// let h = HeadingConfig::MinimalRotation(MinimalRotationHeadingConfig::default());
+/// assert_eq!(h.build((0.0, 2.0))?.name(), "minimal-rotation");
+/// # Ok::<(), aerobat_core::config::ConfigError>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]

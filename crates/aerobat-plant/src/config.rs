@@ -336,12 +336,28 @@ impl Default for WindConfig {
 }
 
 /// `calm`: no keys.
+///
+/// # Example
+/// ```
+/// use aerobat_plant::config::{CalmWindConfig, WindConfig};
+/// assert!(WindConfig::Calm(CalmWindConfig {}).build(0)?.is_calm());
+/// # Ok::<(), aerobat_core::config::ConfigError>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct CalmWindConfig {}
 
 /// `constant`: the wind velocity.
+///
+/// # Example
+/// ```
+/// use aerobat_plant::config::{ConstantWindConfig, WindConfig};
+/// use aerobat_plant::nalgebra::Vector3;
+/// let wind = WindConfig::Constant(ConstantWindConfig { velocity: Vector3::x() }).build(0)?;
+/// assert_eq!(wind.velocity_world(5.0), Vector3::x());
+/// # Ok::<(), aerobat_core::config::ConfigError>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -352,6 +368,12 @@ pub struct ConstantWindConfig {
 }
 
 /// `gust`: a sinusoidal gust about a mean wind.
+///
+/// # Example
+/// ```
+/// let g = aerobat_plant::config::GustWindConfig::default();
+/// assert_eq!((g.angular_frequency, g.phase), (1.0, 0.0));
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -380,6 +402,11 @@ impl Default for GustWindConfig {
 }
 
 /// `dryden`: low-altitude Dryden turbulence ([`DrydenParams::low_altitude`]).
+///
+/// # Example
+/// ```
+/// assert_eq!(aerobat_plant::config::DrydenWindConfig::default().altitude, 10.0);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
