@@ -16,6 +16,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat};
 use rayon::prelude::*;
+use std::sync::Mutex;
 
 use crate::convert::{self, Array1, Array2};
 use crate::errors;
@@ -51,16 +52,18 @@ enum AdvanceError {
 }
 
 /// The inputs of a batch, read lane by lane without the GIL: times (one for all or one per
-/// lane), the (N, 13|18) state array and the samples (one for all or one per lane).
+/// lane), the states as one row-major (N, 13|18) block and the samples (one for all or one per
+/// lane).
 pub(crate) struct BatchInput<'a> {
     times: Times<'a>,
-    states: numpy::ndarray::ArrayView2<'a, f64>,
+    states: &'a [f64],
+    width: usize,
     samples: LaneSamples<'a>,
 }
 
 enum Times<'a> {
     One(f64),
-    Each(numpy::ndarray::ArrayView1<'a, f64>),
+    Each(&'a [f64]),
 }
 
 enum LaneSamples<'a> {
@@ -84,12 +87,15 @@ pub(crate) struct PyErrMessage {
 
 impl BatchInput<'_> {
     fn len(&self) -> usize {
-        self.states.nrows()
+        self.states.len() / self.width
     }
 
+    /// Lane `i`'s time, state and sample, or why its inputs are not valid (inlined into the
+    /// per-lane loop: the state is built in place, not returned through memory).
+    #[inline(always)]
     fn lane(&self, i: usize) -> Result<(f64, RigidBodyState, &ReferenceSample), BatchError> {
-        let t = match &self.times {
-            Times::One(t) => *t,
+        let t = match self.times {
+            Times::One(t) => t,
             Times::Each(ts) => ts[i],
         };
         if !t.is_finite() {
@@ -98,13 +104,8 @@ impl BatchInput<'_> {
                 message: format!("{t} is not finite"),
             }));
         }
-        let row = self.states.row(i);
-        let mut buffer = [0.0; 18];
-        let n = row.len();
-        for (dst, src) in buffer.iter_mut().zip(row.iter()) {
-            *dst = *src;
-        }
-        let x = convert::parse_state(&buffer[..n]).map_err(|message| {
+        let row = &self.states[i * self.width..(i + 1) * self.width];
+        let x = convert::parse_state(row).map_err(|message| {
             BatchError::State(PyErrMessage {
                 key: format!("states[{i}]"),
                 message,
@@ -115,6 +116,34 @@ impl BatchInput<'_> {
             LaneSamples::Each(rs) => &rs[i],
         };
         Ok((t, x, r))
+    }
+}
+
+/// The failure of a parallel pass over the lanes with the lowest index: the same lane whatever
+/// the thread count and the order the lanes ran in.
+#[derive(Default)]
+struct FirstFailure(Mutex<Option<(usize, BatchError)>>);
+
+impl FirstFailure {
+    fn record(&self, i: usize, e: BatchError) {
+        let mut first = self
+            .0
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if first.as_ref().is_none_or(|(j, _)| i < *j) {
+            *first = Some((i, e));
+        }
+    }
+
+    fn into_result(self) -> Result<(), (usize, BatchError)> {
+        match self
+            .0
+            .into_inner()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+        {
+            Some(failed) => Err(failed),
+            None => Ok(()),
+        }
     }
 }
 
@@ -136,7 +165,7 @@ trait Lanes: Send + Sync {
         &mut self,
         inputs: &BatchInput<'_>,
         mixer: &Mixer,
-        out: &mut [Evaluation],
+        out: &mut Vec<Evaluation>,
     ) -> Result<(), (usize, BatchError)>;
     fn advance_batch(&mut self, h: f64) -> Result<(), AdvanceError>;
     fn reset_batch(&mut self);
@@ -210,33 +239,51 @@ where
         &mut self,
         inputs: &BatchInput<'_>,
         mixer: &Mixer,
-        out: &mut [Evaluation],
+        out: &mut Vec<Evaluation>,
     ) -> Result<(), (usize, BatchError)> {
         let law = &self.law;
         if self.batch.is_none() {
-            let started: Result<Vec<_>, (usize, BatchError)> = (0..inputs.len())
+            let failure = FirstFailure::default();
+            let mut started = Vec::new();
+            (0..inputs.len())
                 .into_par_iter()
-                .map(|i| {
-                    let (t, x, r) = inputs.lane(i).map_err(|e| (i, e))?;
-                    Ok((law.initial_state(t, &x, r), None))
+                .map(|i| match inputs.lane(i) {
+                    Ok((t, x, r)) => Some((law.initial_state(t, &x, r), None)),
+                    Err(e) => {
+                        failure.record(i, e);
+                        None
+                    }
                 })
-                .collect();
-            self.batch = Some(started?);
+                .collect_into_vec(&mut started);
+            failure.into_result()?;
+            self.batch = Some(started.into_iter().flatten().collect());
         }
         let lanes = self.batch.as_mut().expect("started above");
+        // Every lane runs; a failing one keeps no command to hold.
+        let failure = FirstFailure::default();
         lanes
             .par_iter_mut()
-            .zip(out.par_iter_mut())
             .enumerate()
-            .try_for_each(|(i, ((z, pending), slot))| {
-                let (t, x, r) = inputs.lane(i).map_err(|e| (i, e))?;
-                let evaluated = law
-                    .evaluate(t, &x, z, r)
-                    .map_err(|e| (i, BatchError::Control(e)))?;
-                *slot = Evaluation::new(evaluated.wrench, evaluated.diagnostics, mixer);
-                *pending = Some(evaluated);
-                Ok(())
+            .map(|(i, (z, pending))| {
+                let evaluated = inputs
+                    .lane(i)
+                    .and_then(|(t, x, r)| law.evaluate(t, &x, z, r).map_err(BatchError::Control));
+                match evaluated {
+                    Ok(evaluated) => {
+                        let evaluation =
+                            Evaluation::new(evaluated.wrench, evaluated.diagnostics, mixer);
+                        *pending = Some(evaluated);
+                        evaluation
+                    }
+                    Err(e) => {
+                        *pending = None;
+                        failure.record(i, e);
+                        Evaluation::default()
+                    }
+                }
             })
+            .collect_into_vec(out);
+        failure.into_result()
     }
 
     fn advance_batch(&mut self, h: f64) -> Result<(), AdvanceError> {
@@ -466,8 +513,9 @@ impl Controller {
     /// Evaluates N lanes at once, in parallel without the GIL: `t` a number or (N,) array,
     /// `states` (N, 13) or (N, 18), `samples` a `Samples` of length N or one `Sample` for every
     /// lane. Each lane has its own controller state, started on the first call after
-    /// construction or `reset_batch()` (N may not change in between). Returns a `CommandBatch`;
-    /// a failing lane raises with its `index`.
+    /// construction or `reset_batch()` (N may not change in between). Returns a `CommandBatch`.
+    /// Every lane is evaluated; if any fails, the one with the lowest index raises (with its
+    /// `index`), and a failed lane has no command for `advance_batch` to hold.
     fn evaluate_batch(
         &mut self,
         py: Python<'_>,
@@ -495,17 +543,24 @@ impl Controller {
             Ok(_) => None,
             Err(_) => Some(t.extract()?),
         };
-        let times = match &times_array {
+        let times_view = times_array.as_ref().map(|a| a.as_array());
+        let times_gathered;
+        let times = match &times_view {
             None => Times::One(convert::finite("t", t.extract::<f64>()?)?),
-            Some(a) => {
-                let v = a.as_array();
+            Some(v) => {
                 if v.len() != n {
                     return Err(errors::input(
                         "t",
                         format!("expected {n} entries, got {}", v.len()),
                     ));
                 }
-                Times::Each(v)
+                Times::Each(match v.as_slice() {
+                    Some(ts) => ts,
+                    None => {
+                        times_gathered = v.iter().copied().collect::<Vec<_>>();
+                        &times_gathered
+                    }
+                })
             }
         };
         let many = samples.cast::<Samples>().ok();
@@ -524,12 +579,22 @@ impl Controller {
             (None, Some(s)) => LaneSamples::One(&s.get().inner),
             (None, None) => return Err(errors::input("samples", "expected a Samples or a Sample")),
         };
+        // A C-contiguous array is read in place; any other layout is gathered once.
+        let states_gathered;
+        let states = match view.as_slice() {
+            Some(s) => s,
+            None => {
+                states_gathered = view.iter().copied().collect::<Vec<_>>();
+                &states_gathered
+            }
+        };
         let inputs = BatchInput {
             times,
-            states: view,
+            states,
+            width,
             samples: lanes_samples,
         };
-        let mut out = vec![Evaluation::default(); n];
+        let mut out = Vec::new();
         let lanes = &mut self.lanes;
         let mixer = &self.mixer;
         py.detach(|| crate::pool::install(|| lanes.evaluate_batch(&inputs, mixer, &mut out)))

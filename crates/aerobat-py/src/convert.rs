@@ -3,7 +3,7 @@
 //! the unit quaternion world_from_body as (w, x, y, z), omega_body) or 18 (the same with
 //! world_from_body as a row-major 3×3 rotation matrix); a batch is N such rows.
 
-use aerobat_core::RigidBodyState;
+use aerobat_core::{FiniteCheck, RigidBodyState};
 use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
 use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayMethods};
 use pyo3::prelude::*;
@@ -77,8 +77,24 @@ pub(crate) fn matrix3(name: &str, array: &Array2<'_>) -> PyResult<Matrix3<f64>> 
 }
 
 /// A rigid-body state from its 13 or 18 entries (module docs), or why they are not one.
+///
+/// The batch path runs this once per lane, so the checks are written out: one branch-free
+/// finiteness pass, and for a rotation matrix the six distinct entries of the symmetric RᵀR and
+/// the determinant as a triple product of the columns.
+#[inline]
 pub(crate) fn parse_state(s: &[f64]) -> Result<RigidBodyState, String> {
-    if let Some(i) = s.iter().position(|x| !x.is_finite()) {
+    let mut check = FiniteCheck::new();
+    // The two lengths as arrays, so the check is unrolled (the slice loop is not).
+    match s.len() {
+        13 => check.slice::<f64>(s.first_chunk::<13>().expect("13 entries")),
+        18 => check.slice::<f64>(s.first_chunk::<18>().expect("18 entries")),
+        _ => check.slice(s),
+    };
+    if !check.all_finite() {
+        let i = s
+            .iter()
+            .position(|x| !x.is_finite())
+            .expect("the check saw a non-finite entry");
         return Err(format!("entry {i} is {} (not finite)", s[i]));
     }
     let v3 = |i: usize| Vector3::new(s[i], s[i + 1], s[i + 2]);
@@ -94,15 +110,17 @@ pub(crate) fn parse_state(s: &[f64]) -> Result<RigidBodyState, String> {
             (UnitQuaternion::new_normalize(q).to_rotation_matrix(), 10)
         }
         18 => {
-            let m = Matrix3::from_row_slice(&s[6..15]);
-            let defect = (m.transpose() * m - Matrix3::identity()).abs().max();
-            if !(defect <= ROTATION_TOLERANCE) || m.determinant() < 0.0 {
+            let m: &[f64; 9] = s[6..15].try_into().expect("18 entries");
+            let (defect, det) = rotation_defect(m);
+            if !(defect <= ROTATION_TOLERANCE) || det < 0.0 {
                 return Err(format!(
-                    "entries 6..15 (world_from_body, row-major) are not a rotation (|RᵀR − I| = {defect:e}, det {:.3})",
-                    m.determinant()
+                    "entries 6..15 (world_from_body, row-major) are not a rotation (|RᵀR − I| = {defect:e}, det {det:.3})"
                 ));
             }
-            (Rotation3::from_matrix_unchecked(m), 15)
+            (
+                Rotation3::from_matrix_unchecked(Matrix3::from_row_slice(m)),
+                15,
+            )
         }
         n => {
             return Err(format!(
@@ -116,6 +134,32 @@ pub(crate) fn parse_state(s: &[f64]) -> Result<RigidBodyState, String> {
         world_from_body,
         v3(omega_at),
     ))
+}
+
+/// The largest entry of |RᵀR − I| and det R of a row-major 3×3 matrix of finite entries.
+#[inline]
+fn rotation_defect(m: &[f64; 9]) -> (f64, f64) {
+    let column = |j: usize| [m[j], m[3 + j], m[6 + j]];
+    let dot = |u: &[f64; 3], v: &[f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+    let (c0, c1, c2) = (column(0), column(1), column(2));
+    let entries = [
+        dot(&c0, &c0) - 1.0,
+        dot(&c1, &c1) - 1.0,
+        dot(&c2, &c2) - 1.0,
+        dot(&c0, &c1),
+        dot(&c0, &c2),
+        dot(&c1, &c2),
+    ];
+    // The entries are finite, so an entry is NaN only as ∞ − ∞ of a product that overflowed,
+    // and then a column has an entry above 1e154 whose square makes its diagonal entry ∞: the
+    // maximum (which skips NaN) is ∞ and the caller refuses it.
+    let defect = entries.iter().fold(0.0_f64, |acc, e| acc.max(e.abs()));
+    let c1_cross_c2 = [
+        c1[1] * c2[2] - c1[2] * c2[1],
+        c1[2] * c2[0] - c1[0] * c2[2],
+        c1[0] * c2[1] - c1[1] * c2[0],
+    ];
+    (defect, dot(&c0, &c1_cross_c2))
 }
 
 /// A rigid-body state from its entries, an `InputError` naming `name` if they are not one.

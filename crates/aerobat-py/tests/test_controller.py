@@ -118,3 +118,52 @@ def test_a_failing_lane_names_its_index(vehicle, paper_reference):
     assert caught.value.index == 2
     assert caught.value.singularity == "antipodal-thrust"
     assert caught.value.margin < 1e-6
+
+
+def test_evaluate_batch_reads_any_array_layout(vehicle, paper_reference):
+    rng = np.random.default_rng(11)
+    times = np.linspace(0.5, 9.5, 40)
+    samples = paper_reference.sample(times)
+    states = np.stack([on_reference(samples[i], rng.normal(scale=0.2, size=3)) for i in range(len(times))])
+    contiguous = aerobat.Controller(vehicle).evaluate_batch(times, states, samples)
+    wide = np.zeros((len(times), 36))
+    wide[:, ::2] = states
+    strided_times = np.repeat(times, 2)[::2]
+    for layout, ts in ((np.asfortranarray(states), times), (wide[:, ::2], strided_times)):
+        assert not layout.flags.c_contiguous
+        other = aerobat.Controller(vehicle).evaluate_batch(ts, layout, samples)
+        np.testing.assert_array_equal(other.thrust, contiguous.thrust)
+        np.testing.assert_array_equal(other.torque_body, contiguous.torque_body)
+        np.testing.assert_array_equal(other.rotor_forces, contiguous.rotor_forces)
+
+
+def test_evaluate_batch_raises_for_the_lowest_failing_lane(vehicle, paper_reference):
+    sample = paper_reference.sample(1.0)
+    good = np.stack([on_reference(sample)] * 5000)
+    bad = good.copy()
+    bad[4000, 2] = np.nan
+    bad[1234, 6:15] *= 1.01
+    bad[3000, 6:15] = -bad[3000, 6:15]
+    controller = aerobat.Controller(vehicle)
+    # On the first call (which starts the lanes) and on started lanes alike.
+    with pytest.raises(aerobat.InputError, match=r"states\[1234\].*not a rotation") as caught:
+        controller.evaluate_batch(1.0, bad, sample)
+    assert caught.value.key == "states[1234]"
+    controller.evaluate_batch(1.0, good, sample)
+    controller.advance_batch(0.01)
+    with pytest.raises(aerobat.InputError, match=r"states\[1234\].*not a rotation"):
+        controller.evaluate_batch(1.0, bad, sample)
+    # The failed lanes hold no command: advancing would hold a stale one.
+    with pytest.raises(aerobat.ControlError, match="evaluate_batch first"):
+        controller.advance_batch(0.01)
+    reflected = good.copy()
+    reflected[3000] = bad[3000]
+    reflected[4000] = bad[4000]
+    with pytest.raises(aerobat.InputError, match=r"states\[3000\].*det -1\.000"):
+        controller.evaluate_batch(1.0, reflected, sample)
+    huge = good.copy()
+    huge[7, 6:15] = 1e200
+    with pytest.raises(aerobat.InputError, match=r"states\[7\].*not a rotation"):
+        controller.evaluate_batch(1.0, huge, sample)
+    controller.evaluate_batch(1.0, good, sample)
+    controller.advance_batch(0.01)

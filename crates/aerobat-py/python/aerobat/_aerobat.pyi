@@ -238,6 +238,9 @@ class Controller:
         """The exact zero-order-hold update of the controller state over h with the last command held."""
     def reset(self) -> None: ...
     def evaluate_batch(self, t: float | ArrayLike, states: ArrayLike, samples: Samples | Sample) -> CommandBatch:
-        """N lanes at once, in parallel without the GIL; each lane has its own controller state."""
+        """N lanes at once, in parallel without the GIL; each lane has its own controller state.
+
+        Every lane is evaluated; if any fails, the one with the lowest index raises (its ``index``
+        attribute), and a failed lane has no command for ``advance_batch`` to hold."""
     def advance_batch(self, h: float) -> None: ...
     def reset_batch(self) -> None: ...
