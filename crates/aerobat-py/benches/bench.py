@@ -4,7 +4,8 @@
 
 - one ``Controller.evaluate`` call of the dynamic feedback (state as a float64 array, a Sample);
 - ``evaluate_batch`` throughput over 100 000 lanes on the rayon pool (RAYON_NUM_THREADS, default
-  one thread per core);
+  one thread per core): the median of nine rounds, each the best of three repeats (the target is
+  met when the median meets it; ``batch_ab.py`` compares two builds in one process);
 - the adapter's share of a RotorPy step: RotorPy's Environment flying a Crazyflie circle with the
   aerodynamic Multirotor, the time inside ``MovingFrameController.update`` over the whole run,
   and RotorPy's ``SE3Control.update`` for scale.
@@ -13,6 +14,7 @@ Each figure is the best of several repeats (timeit's advice: the minimum is the 
 """
 
 import os
+import statistics
 import time
 import timeit
 
@@ -39,9 +41,10 @@ def bench_evaluate():
     return per_call, with_read
 
 
-def bench_batch(n=100_000):
-    vehicle = aerobat.Vehicle.reference()
-    reference = aerobat.Reference(aerobat.Trajectory.paper())
+def batch_inputs(package, n):
+    """A prepared ``evaluate_batch`` call of ``package`` (an aerobat build): n lanes along the paper's trajectory, 0.1 m off in position."""
+    vehicle = package.Vehicle.reference()
+    reference = package.Reference(package.Trajectory.paper())
     times = np.linspace(0.5, 14.5, n)
     samples = reference.sample(times)
     rng = np.random.default_rng(1)
@@ -50,10 +53,18 @@ def bench_batch(n=100_000):
     states[:, 3:6] = samples.velocity
     states[:, 6:15] = samples.world_from_reference.reshape(n, 9)
     states[:, 15:18] = samples.omega_derivatives[:, 0, :]
-    controller = aerobat.Controller(vehicle, "dynamic")
+    controller = package.Controller(vehicle, "dynamic")
     controller.evaluate_batch(times, states, samples)
-    per_call = best_per_call(lambda: controller.evaluate_batch(times, states, samples), number=3, repeat=5)
-    return n / per_call
+    return lambda: controller.evaluate_batch(times, states, samples)
+
+
+def batch_rate(run, n, rounds=9):
+    """evaluations/s of `run` over n lanes: each round's best of three repeats, all rounds."""
+    return [n / best_per_call(run, number=3, repeat=3) for _ in range(rounds)]
+
+
+def bench_batch(n=100_000):
+    return batch_rate(batch_inputs(aerobat, n), n)
 
 
 def bench_rotorpy():
@@ -102,8 +113,9 @@ def main():
     per_call, with_read = bench_evaluate()
     print(f"evaluate (dynamic, 18-entry state): {per_call * 1e6:.2f} µs per call, "
           f"{with_read * 1e6:.2f} µs reading thrust and torque")
-    rate = bench_batch()
-    print(f"evaluate_batch (dynamic, 100000 lanes, rayon threads {threads}): {rate / 1e6:.2f} M evaluations/s")
+    rates = bench_batch()
+    print(f"evaluate_batch (dynamic, 100000 lanes, rayon threads {threads}): median {statistics.median(rates) / 1e6:.2f} "
+          f"M evaluations/s (rounds {min(rates) / 1e6:.2f} .. {max(rates) / 1e6:.2f})")
     rotorpy = bench_rotorpy()
     if rotorpy is None:
         print("rotorpy not installed: adapter share skipped")
