@@ -1,6 +1,7 @@
-"""Campaigns sharded by seed index: a process pool and a Dask LocalCluster give the
-single-process campaign bit for bit (every run record and every statistic; only the wall time
-measures the machine)."""
+"""Campaigns sharded by seed index: a process pool, a Dask LocalCluster and (when Ray is
+installed, which CI does not do) a local Ray cluster through aerobat.executors.RayExecutor give
+the single-process campaign bit for bit (every run record and every statistic; only the wall
+time measures the machine)."""
 
 from concurrent.futures import ProcessPoolExecutor
 
@@ -49,6 +50,21 @@ def test_a_dask_cluster_gives_the_same_campaign(single):
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         with distributed.Client(cluster) as client:
             result = aerobat.campaign(SCENARIO, RUNS, SEED, executor=client.get_executor(), shards=3, **OPTIONS)
+    assert comparable(result) == comparable(single)
+
+
+def test_a_ray_cluster_gives_the_same_campaign(single):
+    ray = pytest.importorskip("ray")
+    from aerobat.executors import RayExecutor
+
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        with RayExecutor(num_cpus=1, runtime_env={"env_vars": {"RAYON_NUM_THREADS": "1"}}) as executor:
+            result = aerobat.campaign(SCENARIO, RUNS, SEED, executor=executor, shards=3, **OPTIONS)
+        with pytest.raises(RuntimeError, match="after shutdown"):
+            executor.submit(len, [])
+    finally:
+        ray.shutdown()
     assert comparable(result) == comparable(single)
 
 
