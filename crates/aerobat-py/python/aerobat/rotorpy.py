@@ -33,29 +33,36 @@ DEFAULT_OPTIONS = {
         "delta_poles": [-16.0] * 3,
         "estimator": {"kind": "both", "poles": [-10.0, -10.0]},
     },
+    # Integral action without the estimator: with the disturbance estimate (kinds "both" and
+    # "disturbance") the quasi-static law loses the inverted loop at the Hummingbird's parameters
+    # (its D_zz reaches 0), although it tracks the Crazyflie courses closer with it.
     "quasi-static": {
         "along_poles": [-8.0] * 3,
         "lateral_poles": [-8.0] * 5,
         "delta_poles": [-16.0] * 3,
-        "estimator": {"kind": "both", "poles": [-10.0, -10.0]},
     },
 }
 
 _FLAT_KEYS = ("x", "x_dot", "x_ddot", "x_dddot", "x_ddddot")
 
 
+def _rotorpy_inertia(quad_params):
+    """The inertia matrix RotorPy's ``Multirotor`` builds from ``quad_params``, kg m^2."""
+    return np.array(
+        [
+            [quad_params["Ixx"], quad_params["Ixy"], quad_params["Ixz"]],
+            [quad_params["Ixy"], quad_params["Iyy"], quad_params["Iyz"]],
+            [quad_params["Ixz"], quad_params["Iyz"], quad_params["Izz"]],
+        ],
+        dtype=float,
+    )
+
+
 def vehicle_from_rotorpy(quad_params):
     """aerobat's :class:`~aerobat.Vehicle` of a RotorPy ``quad_params`` dict (four rotors)."""
     try:
         mass = float(quad_params["mass"])
-        inertia = np.array(
-            [
-                [quad_params["Ixx"], quad_params["Ixy"], quad_params["Ixz"]],
-                [quad_params["Ixy"], quad_params["Iyy"], quad_params["Iyz"]],
-                [quad_params["Ixz"], quad_params["Iyz"], quad_params["Izz"]],
-            ],
-            dtype=float,
-        )
+        inertia = _rotorpy_inertia(quad_params)
         rotor_pos = quad_params["rotor_pos"]
         directions = np.asarray(quad_params["rotor_directions"], dtype=float)
         k_eta = float(quad_params["k_eta"])
@@ -131,20 +138,45 @@ class MovingFrameController:
     disturbance on, poles chosen with RotorPy's motor lag and drag in mind). Pass
     ``estimator=None`` to fly without the estimator.
 
-    ``update`` returns every command RotorPy's control abstractions read:
-    ``cmd_motor_speeds`` (rad/s) and ``cmd_motor_thrusts`` (N) from the law's wrench through
-    the vehicle's allocation and rotor limits; ``cmd_thrust`` (N) and ``cmd_moment`` (N·m,
-    body), the law's wrench; ``cmd_w`` = ω + Θ⁻¹τ / k_w, the body rate for which RotorPy's
-    ``cmd_ctbr`` rate loop applies exactly the law's torque; ``cmd_q`` ([i, j, k, w]), the
-    reference attitude R_R; ``cmd_acc`` (m/s²), the commanded specific thrust along the reference
-    thrust axis (RotorPy's ``cmd_ctatt`` and ``cmd_acc`` run RotorPy's own attitude loop, so the
-    law is exact only through the motor, thrust-and-moment and rate abstractions).
+    ``update`` returns every command RotorPy's control abstractions read (``Multirotor``'s
+    ``control_abstraction``), each meaning what RotorPy's ``Multirotor.get_cmd_motor_speeds``
+    does with it:
+
+    - ``cmd_motor_speeds`` (rad/s; ``"cmd_motor_speeds"``, taken as they are, then RotorPy's
+      motor lag): the law's wrench through aerobat's allocation inside the rotor limits, with the
+      lead on the motor lag below;
+    - ``cmd_motor_thrusts`` (N; ``"cmd_motor_thrusts"``, RotorPy takes sqrt(F / k_eta)):
+      k_eta times the squared ``cmd_motor_speeds``, so both abstractions command the same speeds;
+    - ``cmd_thrust`` (N) and ``cmd_moment`` (N·m, body coordinates; ``"cmd_ctbm"``, through
+      RotorPy's own allocation, without rotor limits): the law's wrench;
+    - ``cmd_w`` (rad/s, body; ``"cmd_ctbr"``, where RotorPy applies the moment
+      Θ·k_w·(``cmd_w`` − ω) with its own inertia Θ and gain k_w): ω + Θ⁻¹τ / k_w with RotorPy's
+      Θ (not the adapter's projected model), so that moment is exactly the law's torque τ;
+    - ``cmd_q`` ([i, j, k, w], scalar last as scipy's ``Rotation.from_quat`` reads it;
+      ``"cmd_ctatt"``, the desired world_from_body attitude RotorPy's attitude PD steers to, with
+      ``cmd_thrust`` applied along the current body z): the reference attitude R_R, the
+      attitude of the vehicle on the reference with the reference's heading;
+    - ``cmd_acc`` (m/s², world; ``"cmd_acc"``, RotorPy's "mass normalized thrust vector": it
+      applies the thrust m·``cmd_acc``·b₃ along the current body axis b₃ and steers b₃ to
+      ``cmd_acc``'s direction, its heading from world x, ignoring yaw): the commanded specific
+      thrust f/m along the reference thrust axis ē_z (r̈_R − g on the reference, [0, 0, g] in
+      hover).
+
+    Through ``cmd_ctatt`` and ``cmd_acc`` RotorPy's attitude loop replaces the law's attitude
+    dynamics, so the law is exact only through the motor, thrust-and-moment and rate
+    abstractions.
 
     The quasi-static law reads the reference to r⁽⁶⁾ and ψ⁽⁴⁾; RotorPy's flat outputs end at
-    the snap and ψ̈, so the adapter gives it r⁽⁵⁾ = r⁽⁶⁾ = 0 and ψ⁽³⁾ = ψ⁽⁴⁾ = 0.
+    the snap and ψ̈. The adapter takes the higher derivatives from the flat output's keys
+    ``x_dddddot`` (r⁽⁵⁾), ``x_ddddddot`` (r⁽⁶⁾), ``yaw_dddot`` and ``yaw_ddddot`` when the
+    trajectory provides them, else from ``higher_derivatives(t)``, a callable returning a mapping
+    with any of those keys; a derivative given by neither is zero. Zero higher derivatives leave
+    the law's feedforward of ω̄̈ and ω̄⃛ short (docs/verification.md, "RotorPy", measures what
+    that costs); the dynamic law reads only the snap and ψ̈ and needs none.
     """
 
-    def __init__(self, quad_params, law="dynamic", motor_lag_compensation=True, **poles_and_options):
+    def __init__(self, quad_params, law="dynamic", motor_lag_compensation=True, higher_derivatives=None,
+                 **poles_and_options):
         self.vehicle = vehicle_from_rotorpy(quad_params)
         self.motor_time_constant = float(quad_params.get("tau_m", 0.0)) if motor_lag_compensation else 0.0
         self._speeds_last = None
@@ -156,8 +188,12 @@ class MovingFrameController:
         self.gravity = np.array([0.0, 0.0, -float(quad_params.get("g", 9.81))])
         self._k_eta = float(quad_params["k_eta"])
         self._k_w = float(quad_params.get("k_w", 1.0))
-        self._inertia_inverse = np.linalg.inv(self.vehicle.inertia)
+        # RotorPy's rate loop multiplies by its own inertia, not the adapter's projected model.
+        self._rotorpy_inertia_inverse = np.linalg.inv(_rotorpy_inertia(quad_params))
         self._full = self.controller.reference_order == "full"
+        if higher_derivatives is not None and not callable(higher_derivatives):
+            raise InputError("higher_derivatives: expected a callable t -> mapping, or None")
+        self.higher_derivatives = higher_derivatives
         self._t_last = None
         self._state = np.empty(13)
         self._flat = np.zeros((7 if self._full else 5, 3))
@@ -167,6 +203,17 @@ class MovingFrameController:
         """Forgets the controller state: the next ``update`` starts a new run."""
         self.controller.reset()
         self._t_last = None
+
+    def _read_higher_derivatives(self, t, flat_output):
+        """r⁽⁵⁾, r⁽⁶⁾, ψ⁽³⁾, ψ⁽⁴⁾ into the full sample's rows: the flat output's, else the
+        callable's, else zero."""
+        extra = self.higher_derivatives(t) if self.higher_derivatives is not None else {}
+        for row, key in ((5, "x_dddddot"), (6, "x_ddddddot")):
+            value = flat_output.get(key, extra.get(key))
+            self._flat[row] = 0.0 if value is None else value
+        for row, key in ((3, "yaw_dddot"), (4, "yaw_ddddot")):
+            value = flat_output.get(key, extra.get(key))
+            self._yaw[row] = 0.0 if value is None else value
 
     def update(self, t, state, flat_output):
         """The command dict at time ``t`` (s) for RotorPy's ``state`` and ``flat_output``."""
@@ -193,6 +240,8 @@ class MovingFrameController:
             self._yaw[0] = flat_output["yaw"]
             self._yaw[1] = flat_output.get("yaw_dot", 0.0)
             self._yaw[2] = flat_output.get("yaw_ddot", 0.0)
+            if self._full:
+                self._read_higher_derivatives(t, flat_output)
         except KeyError as missing:
             raise InputError(f"RotorPy state or flat output: missing key {missing}") from None
         if not np.all(np.isfinite(x)):
@@ -222,7 +271,7 @@ class MovingFrameController:
             "cmd_motor_thrusts": self._k_eta * commanded**2,
             "cmd_thrust": thrust,
             "cmd_moment": torque,
-            "cmd_w": omega + self._inertia_inverse @ torque / self._k_w,
+            "cmd_w": omega + self._rotorpy_inertia_inverse @ torque / self._k_w,
             "cmd_q": _quaternion_ijkw(reference_attitude),
             "cmd_acc": (thrust / self.vehicle.mass) * reference_attitude[:, 2],
         }
