@@ -134,9 +134,9 @@ class MovingFrameController:
     ``law`` any controller kind of :class:`aerobat.Controller` ("dynamic" by default, the
     moving-frame dynamic feedback); ``poles_and_options`` are its keyword options (the keys of
     a scenario's ``[controller]`` table), which replace the adapter's defaults for the moving-frame
-    laws (:data:`DEFAULT_OPTIONS`: integral action and the estimator of thrust scale and
-    disturbance on, poles chosen with RotorPy's motor lag and drag in mind). Pass
-    ``estimator=None`` to fly without the estimator.
+    laws (:data:`DEFAULT_OPTIONS`: integral action on, and for the dynamic law the estimator of
+    thrust scale and disturbance, poles chosen with RotorPy's motor lag and drag in mind). Pass
+    ``estimator=None`` to fly without the estimator, or an estimator table to add one.
 
     ``update`` returns every command RotorPy's control abstractions read (``Multirotor``'s
     ``control_abstraction``), each meaning what RotorPy's ``Multirotor.get_cmd_motor_speeds``
