@@ -81,7 +81,7 @@ pub(crate) fn matrix3(name: &str, array: &Array2<'_>) -> PyResult<Matrix3<f64>> 
 /// The batch path runs this once per lane, so the checks are written out: one branch-free
 /// finiteness pass, and for a rotation matrix the six distinct entries of the symmetric RᵀR and
 /// the determinant as a triple product of the columns.
-#[inline]
+#[inline(always)]
 pub(crate) fn parse_state(s: &[f64]) -> Result<RigidBodyState, String> {
     let mut check = FiniteCheck::new();
     // The two lengths as arrays, so the check is unrolled (the slice loop is not).
@@ -137,7 +137,7 @@ pub(crate) fn parse_state(s: &[f64]) -> Result<RigidBodyState, String> {
 }
 
 /// The largest entry of |RᵀR − I| and det R of a row-major 3×3 matrix of finite entries.
-#[inline]
+#[inline(always)]
 fn rotation_defect(m: &[f64; 9]) -> (f64, f64) {
     let column = |j: usize| [m[j], m[3 + j], m[6 + j]];
     let dot = |u: &[f64; 3], v: &[f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
