@@ -208,6 +208,10 @@ def test_the_quasi_static_law_takes_higher_derivatives_from_the_flat_output_or_a
                                   command(MovingFrameController(crazyflie)))
     with pytest.raises(aerobat.InputError, match="higher_derivatives"):
         MovingFrameController(crazyflie, "quasi-static", higher_derivatives=[0.0])
+    for bad in ({"x_dddddot": np.array([np.nan, 0.0, 0.0])}, {"x_ddddddot": np.zeros(2)}, {"yaw_dddot": np.inf}):
+        controller = MovingFrameController(crazyflie, "quasi-static", higher_derivatives=lambda t, bad=bad: bad)
+        with pytest.raises(aerobat.InputError, match=next(iter(bad))):
+            controller.update(0.0, state, trajectory.update(0.0))
 
 
 def circle_higher_derivatives(trajectory):

@@ -208,12 +208,20 @@ class MovingFrameController:
         """r⁽⁵⁾, r⁽⁶⁾, ψ⁽³⁾, ψ⁽⁴⁾ into the full sample's rows: the flat output's, else the
         callable's, else zero."""
         extra = self.higher_derivatives(t) if self.higher_derivatives is not None else {}
-        for row, key in ((5, "x_dddddot"), (6, "x_ddddddot")):
+        for target, row, key, shape in (
+            (self._flat, 5, "x_dddddot", (3,)),
+            (self._flat, 6, "x_ddddddot", (3,)),
+            (self._yaw, 3, "yaw_dddot", ()),
+            (self._yaw, 4, "yaw_ddddot", ()),
+        ):
             value = flat_output.get(key, extra.get(key))
-            self._flat[row] = 0.0 if value is None else value
-        for row, key in ((3, "yaw_dddot"), (4, "yaw_ddddot")):
-            value = flat_output.get(key, extra.get(key))
-            self._yaw[row] = 0.0 if value is None else value
+            if value is None:
+                target[row] = 0.0
+                continue
+            value = np.asarray(value, dtype=float)
+            if value.shape != shape or not np.all(np.isfinite(value)):
+                raise InputError(f"{key} at t = {t} s: expected a finite array of shape {shape}, got {value!r}")
+            target[row] = value
 
     def update(self, t, state, flat_output):
         """The command dict at time ``t`` (s) for RotorPy's ``state`` and ``flat_output``."""
