@@ -110,8 +110,7 @@ fn rotation<T: AbiScalar>(m: &[T; 9]) -> Result<Rotation3<T>, AerobatStatus> {
     if !wide.iter().all(|v| v.is_finite()) {
         return Err(AEROBAT_STATUS_NON_FINITE);
     }
-    let defect = (wide.transpose() * wide - Matrix3::identity()).amax();
-    if !(defect <= T::ROTATION_TOLERANCE) || !(wide.determinant() > 0.0) {
+    if !aerobat_so3::RotationDefect::of(&wide).is_rotation(T::ROTATION_TOLERANCE) {
         return Err(AEROBAT_STATUS_INVALID_ROTATION);
     }
     Ok(Rotation3::from_matrix_unchecked(matrix(m)))

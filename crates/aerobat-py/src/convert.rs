@@ -4,6 +4,7 @@
 //! world_from_body as a row-major 3×3 rotation matrix); a batch is N such rows.
 
 use aerobat_core::{FiniteCheck, RigidBodyState};
+use aerobat_so3::RotationDefect;
 use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
 use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayMethods};
 use pyo3::prelude::*;
@@ -78,9 +79,8 @@ pub(crate) fn matrix3(name: &str, array: &Array2<'_>) -> PyResult<Matrix3<f64>> 
 
 /// A rigid-body state from its 13 or 18 entries (module docs), or why they are not one.
 ///
-/// The batch path runs this once per lane, so the checks are written out: one branch-free
-/// finiteness pass, and for a rotation matrix the six distinct entries of the symmetric RᵀR and
-/// the determinant as a triple product of the columns.
+/// The batch path runs this once per lane, so the checks are the cheap ones: one branch-free
+/// finiteness pass, and for a rotation matrix [`RotationDefect`] (written out entry by entry).
 #[inline(always)]
 pub(crate) fn parse_state(s: &[f64]) -> Result<RigidBodyState, String> {
     let mut check = FiniteCheck::new();
@@ -111,16 +111,15 @@ pub(crate) fn parse_state(s: &[f64]) -> Result<RigidBodyState, String> {
         }
         18 => {
             let m: &[f64; 9] = s[6..15].try_into().expect("18 entries");
-            let (defect, det) = rotation_defect(m);
-            if !(defect <= ROTATION_TOLERANCE) || det < 0.0 {
+            let matrix = Matrix3::from_row_slice(m);
+            let defect = RotationDefect::of(&matrix);
+            if !defect.is_rotation(ROTATION_TOLERANCE) {
                 return Err(format!(
-                    "entries 6..15 (world_from_body, row-major) are not a rotation (|RᵀR − I| = {defect:e}, det {det:.3})"
+                    "entries 6..15 (world_from_body, row-major) are not a rotation (|RᵀR − I| = {:e}, det {:.3})",
+                    defect.orthonormality, defect.determinant
                 ));
             }
-            (
-                Rotation3::from_matrix_unchecked(Matrix3::from_row_slice(m)),
-                15,
-            )
+            (Rotation3::from_matrix_unchecked(matrix), 15)
         }
         n => {
             return Err(format!(
@@ -134,32 +133,6 @@ pub(crate) fn parse_state(s: &[f64]) -> Result<RigidBodyState, String> {
         world_from_body,
         v3(omega_at),
     ))
-}
-
-/// The largest entry of |RᵀR − I| and det R of a row-major 3×3 matrix of finite entries.
-#[inline(always)]
-fn rotation_defect(m: &[f64; 9]) -> (f64, f64) {
-    let column = |j: usize| [m[j], m[3 + j], m[6 + j]];
-    let dot = |u: &[f64; 3], v: &[f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
-    let (c0, c1, c2) = (column(0), column(1), column(2));
-    let entries = [
-        dot(&c0, &c0) - 1.0,
-        dot(&c1, &c1) - 1.0,
-        dot(&c2, &c2) - 1.0,
-        dot(&c0, &c1),
-        dot(&c0, &c2),
-        dot(&c1, &c2),
-    ];
-    // The entries are finite, so an entry is NaN only as ∞ − ∞ of a product that overflowed,
-    // and then a column has an entry above 1e154 whose square makes its diagonal entry ∞: the
-    // maximum (which skips NaN) is ∞ and the caller refuses it.
-    let defect = entries.iter().fold(0.0_f64, |acc, e| acc.max(e.abs()));
-    let c1_cross_c2 = [
-        c1[1] * c2[2] - c1[2] * c2[1],
-        c1[2] * c2[0] - c1[0] * c2[2],
-        c1[0] * c2[1] - c1[1] * c2[0],
-    ];
-    (defect, dot(&c0, &c1_cross_c2))
 }
 
 /// A rigid-body state from its entries, an `InputError` naming `name` if they are not one.

@@ -3,6 +3,8 @@
 //! its angular-velocity relations (10)–(12), (14). Pure functions and small types on nalgebra; this
 //! crate knows nothing about quadrotors, time or simulation.
 //!
+//! [`RotationDefect`] measures how far a matrix is from a rotation, for input checks.
+//!
 //! The decomposition and hat/vee are generic over the scalar ([`Real`]: `f64`, the default, or
 //! `f32`); exp/log and their Jacobians are `f64`.
 //!
@@ -17,10 +19,12 @@
 #[doc(no_inline)]
 pub use nalgebra;
 
+mod defect;
 mod exp_log;
 mod real;
 mod tilt_twist;
 
+pub use defect::RotationDefect;
 pub use exp_log::{exp, left_jacobian, log, right_jacobian, right_jacobian_inverse};
 pub use real::Real;
 pub use tilt_twist::{

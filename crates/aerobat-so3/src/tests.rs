@@ -481,3 +481,30 @@ fn omega_d_equals_w_times_varpi_along_random_curves() {
     }
     assert!(checked > 300, "only {checked} curves checked");
 }
+
+#[test]
+fn rotation_defect_is_the_orthonormality_error_and_the_determinant() {
+    let mut rng = rng();
+    for _ in 0..RANDOM_CASES {
+        let m = Matrix3::from_fn(|_, _| rng.random_range(-2.0..2.0));
+        let defect = RotationDefect::of(&m);
+        assert_relative_eq!(
+            defect.orthonormality,
+            orthonormality_error(&m),
+            epsilon = 1e-14
+        );
+        assert_relative_eq!(defect.determinant, m.determinant(), epsilon = 1e-13);
+        let r = exp(&(random_unit(&mut rng) * rng.random_range(0.0..PI)));
+        let defect = RotationDefect::of(r.matrix());
+        assert!(defect.is_rotation(1e-14), "{defect:?}");
+        assert!(!RotationDefect::of(&(-r.matrix())).is_rotation(1e-14));
+    }
+    // NaN anywhere is never a rotation; an overflowing entry is an infinite defect.
+    let mut m = Matrix3::identity();
+    m[(1, 2)] = f64::NAN;
+    assert!(RotationDefect::of(&m).orthonormality.is_nan());
+    assert!(!RotationDefect::of(&m).is_rotation(1.0));
+    m[(1, 2)] = 1e200;
+    assert_eq!(RotationDefect::of(&m).orthonormality, f64::INFINITY);
+    assert!(!RotationDefect::of(&m).is_rotation(1.0));
+}
