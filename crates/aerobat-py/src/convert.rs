@@ -3,7 +3,8 @@
 //! the unit quaternion world_from_body as (w, x, y, z), omega_body) or 18 (the same with
 //! world_from_body as a row-major 3×3 rotation matrix); a batch is N such rows.
 
-use aerobat_core::RigidBodyState;
+use aerobat_core::{FiniteCheck, RigidBodyState};
+use aerobat_so3::RotationDefect;
 use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
 use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayMethods};
 use pyo3::prelude::*;
@@ -77,8 +78,23 @@ pub(crate) fn matrix3(name: &str, array: &Array2<'_>) -> PyResult<Matrix3<f64>> 
 }
 
 /// A rigid-body state from its 13 or 18 entries (module docs), or why they are not one.
+///
+/// The batch path runs this once per lane, so the checks are the cheap ones: one branch-free
+/// finiteness pass, and for a rotation matrix [`RotationDefect`] (written out entry by entry).
+#[inline(always)]
 pub(crate) fn parse_state(s: &[f64]) -> Result<RigidBodyState, String> {
-    if let Some(i) = s.iter().position(|x| !x.is_finite()) {
+    let mut check = FiniteCheck::new();
+    // The two lengths as arrays, so the check is unrolled (the slice loop is not).
+    match s.len() {
+        13 => check.slice::<f64>(s.first_chunk::<13>().expect("13 entries")),
+        18 => check.slice::<f64>(s.first_chunk::<18>().expect("18 entries")),
+        _ => check.slice(s),
+    };
+    if !check.all_finite() {
+        let i = s
+            .iter()
+            .position(|x| !x.is_finite())
+            .expect("the check saw a non-finite entry");
         return Err(format!("entry {i} is {} (not finite)", s[i]));
     }
     let v3 = |i: usize| Vector3::new(s[i], s[i + 1], s[i + 2]);
@@ -94,15 +110,16 @@ pub(crate) fn parse_state(s: &[f64]) -> Result<RigidBodyState, String> {
             (UnitQuaternion::new_normalize(q).to_rotation_matrix(), 10)
         }
         18 => {
-            let m = Matrix3::from_row_slice(&s[6..15]);
-            let defect = (m.transpose() * m - Matrix3::identity()).abs().max();
-            if !(defect <= ROTATION_TOLERANCE) || m.determinant() < 0.0 {
+            let m: &[f64; 9] = s[6..15].try_into().expect("18 entries");
+            let matrix = Matrix3::from_row_slice(m);
+            let defect = RotationDefect::of(&matrix);
+            if !defect.is_rotation(ROTATION_TOLERANCE) {
                 return Err(format!(
-                    "entries 6..15 (world_from_body, row-major) are not a rotation (|RᵀR − I| = {defect:e}, det {:.3})",
-                    m.determinant()
+                    "entries 6..15 (world_from_body, row-major) are not a rotation (|RᵀR − I| = {:e}, det {:.3})",
+                    defect.orthonormality, defect.determinant
                 ));
             }
-            (Rotation3::from_matrix_unchecked(m), 15)
+            (Rotation3::from_matrix_unchecked(matrix), 15)
         }
         n => {
             return Err(format!(
