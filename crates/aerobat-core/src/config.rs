@@ -2,8 +2,8 @@
 //! one error their `validate`/`build` methods return — a key relative to the configuration value
 //! (`radius`, `points[1]`, `inertia[0][2]`) and what is wrong with it, in the words a file's
 //! author reads — the range checks that produce it, and (with the `serde` feature) the file forms
-//! of 3-vectors ([`vec3`], [`vec3_seq`]), so that every crate reads `[x, y, z]` the same way and
-//! refuses a list of another length with that length.
+//! of 3-vectors (the modules `vec3` and `vec3_seq`), so that every crate reads `[x, y, z]` the
+//! same way and refuses a list of another length with that length.
 
 use nalgebra::Vector3;
 
