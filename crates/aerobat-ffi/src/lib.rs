@@ -140,16 +140,19 @@ trait DiagnosticsOutput {
     fn failed(margin: f64) -> Self;
 }
 
-/// A C wrench (thrust, body torque) of one scalar.
-trait WrenchOutput {
+/// A C command of one scalar that an evaluation writes — the wrench (thrust, body torque) or
+/// the rate-loop command — with the evaluation that produces it.
+trait CommandOutput {
     type T: AbiScalar;
-    fn of(w: &WrenchOf<Self::T>) -> Self;
-}
-
-/// A C rate-loop command of one scalar.
-trait RateOutput {
-    type T: AbiScalar;
-    fn of(c: &RateCommandOf<Self::T>) -> Self;
+    /// The law-side value the command is made of.
+    type Value;
+    /// Evaluates the controller to that value.
+    fn evaluate(
+        inner: &mut Inner<Self::T>,
+        x: &RigidBodyStateOf<Self::T>,
+        r: &ReferenceSampleOf<Self::T>,
+    ) -> Evaluated<Self::Value, Self::T>;
+    fn of(value: &Self::Value) -> Self;
 }
 
 /// A C factored rotor allocation of one scalar.
@@ -220,8 +223,16 @@ macro_rules! abi_structs {
             }
         }
 
-        impl WrenchOutput for $wrench {
+        impl CommandOutput for $wrench {
             type T = $t;
+            type Value = WrenchOf<$t>;
+            fn evaluate(
+                inner: &mut Inner<$t>,
+                x: &RigidBodyStateOf<$t>,
+                r: &ReferenceSampleOf<$t>,
+            ) -> Evaluated<WrenchOf<$t>, $t> {
+                inner.evaluate(x, r)
+            }
             fn of(w: &WrenchOf<$t>) -> Self {
                 Self {
                     thrust: w.thrust,
@@ -230,8 +241,16 @@ macro_rules! abi_structs {
             }
         }
 
-        impl RateOutput for $rates {
+        impl CommandOutput for $rates {
             type T = $t;
+            type Value = RateCommandOf<$t>;
+            fn evaluate(
+                inner: &mut Inner<$t>,
+                x: &RigidBodyStateOf<$t>,
+                r: &ReferenceSampleOf<$t>,
+            ) -> Evaluated<RateCommandOf<$t>, $t> {
+                inner.evaluate_rates(x, r)
+            }
             fn of(c: &RateCommandOf<$t>) -> Self {
                 Self {
                     thrust: c.thrust,
@@ -392,15 +411,16 @@ where
     }
 }
 
-/// The body of the `evaluate` functions: the wrench to `wrench`.
+/// The body of the `evaluate` and `evaluate_rates` functions: the command `O` (the wrench or
+/// the rate-loop command) to `command`.
 ///
 /// # Safety
 /// As `aerobat_controller_evaluate`.
-unsafe fn evaluate_wrench<M, X, R, D, W>(
+unsafe fn evaluate_command<M, X, R, D, O>(
     controller: *mut M,
     x: *const X,
     r: *const R,
-    wrench: *mut W,
+    command: *mut O,
     diagnostics: *mut D,
 ) -> AerobatStatus
 where
@@ -408,24 +428,17 @@ where
     X: StateInput<T = M::T>,
     R: ReferenceInput<T = M::T>,
     D: DiagnosticsOutput<T = M::T>,
-    W: WrenchOutput<T = M::T>,
+    O: CommandOutput<T = M::T>,
 {
-    if wrench.is_null() {
+    if command.is_null() {
         return AEROBAT_STATUS_NULL_POINTER;
     }
     // SAFETY: forwarded from the caller.
     unsafe {
-        evaluate_with(
-            controller,
-            x,
-            r,
-            diagnostics,
-            |inner, x, r| inner.evaluate(x, r),
-            |w| {
-                write_optional(wrench, W::of(&w));
-                Ok(())
-            },
-        )
+        evaluate_with(controller, x, r, diagnostics, O::evaluate, |value| {
+            write_optional(command, O::of(&value));
+            Ok(())
+        })
     }
 }
 
@@ -469,43 +482,6 @@ where
                 let f = forces_through(allocation.rotor_from_wrench(), w.thrust, &w.torque_body);
                 // SAFETY: the caller provides 4 scalars at `rotor_forces` (non-NULL: checked).
                 core::slice::from_raw_parts_mut(rotor_forces, 4).copy_from_slice(f.as_slice());
-                Ok(())
-            },
-        )
-    }
-}
-
-/// The body of the `evaluate_rates` functions: the rate-loop command to `command`.
-///
-/// # Safety
-/// As `aerobat_controller_evaluate_rates`.
-unsafe fn evaluate_rates<M, X, R, D, C>(
-    controller: *mut M,
-    x: *const X,
-    r: *const R,
-    command: *mut C,
-    diagnostics: *mut D,
-) -> AerobatStatus
-where
-    M: ControllerMemory,
-    X: StateInput<T = M::T>,
-    R: ReferenceInput<T = M::T>,
-    D: DiagnosticsOutput<T = M::T>,
-    C: RateOutput<T = M::T>,
-{
-    if command.is_null() {
-        return AEROBAT_STATUS_NULL_POINTER;
-    }
-    // SAFETY: forwarded from the caller.
-    unsafe {
-        evaluate_with(
-            controller,
-            x,
-            r,
-            diagnostics,
-            |inner, x, r| inner.evaluate_rates(x, r),
-            |c| {
-                write_optional(command, C::of(&c));
                 Ok(())
             },
         )
@@ -685,7 +661,7 @@ pub unsafe extern "C" fn aerobat_controller_evaluate(
     diagnostics: *mut AerobatDiagnostics,
 ) -> AerobatStatus {
     // SAFETY: forwarded from the caller.
-    unsafe { evaluate_wrench(controller, x, r, wrench, diagnostics) }
+    unsafe { evaluate_command(controller, x, r, wrench, diagnostics) }
 }
 
 /// As `aerobat_controller_evaluate`, with the wrench turned into the 4 rotor forces (N) of
@@ -722,7 +698,7 @@ pub unsafe extern "C" fn aerobat_controller_evaluate_rates(
     diagnostics: *mut AerobatDiagnostics,
 ) -> AerobatStatus {
     // SAFETY: forwarded from the caller.
-    unsafe { evaluate_rates(controller, x, r, command, diagnostics) }
+    unsafe { evaluate_command(controller, x, r, command, diagnostics) }
 }
 
 /// Advances the controller's state over the control period `period` (s) with the output of
@@ -803,7 +779,7 @@ pub unsafe extern "C" fn aerobat_controller_evaluate_f32(
     diagnostics: *mut AerobatDiagnosticsF32,
 ) -> AerobatStatus {
     // SAFETY: forwarded from the caller.
-    unsafe { evaluate_wrench(controller, x, r, wrench, diagnostics) }
+    unsafe { evaluate_command(controller, x, r, wrench, diagnostics) }
 }
 
 /// As `aerobat_controller_evaluate_rotors`, in float, through an allocation made by
@@ -838,7 +814,7 @@ pub unsafe extern "C" fn aerobat_controller_evaluate_rates_f32(
     diagnostics: *mut AerobatDiagnosticsF32,
 ) -> AerobatStatus {
     // SAFETY: forwarded from the caller.
-    unsafe { evaluate_rates(controller, x, r, command, diagnostics) }
+    unsafe { evaluate_command(controller, x, r, command, diagnostics) }
 }
 
 /// As `aerobat_controller_advance`, in float.
