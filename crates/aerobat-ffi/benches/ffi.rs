@@ -17,38 +17,13 @@
 use std::hint::black_box;
 use std::time::Duration;
 
-use aerobat_core::{Reference, ReferenceSample, RigidBodyState};
 use aerobat_ffi::*;
-use aerobat_flat::{FlatReference, Heading, PaperCycloid};
 use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::Vector3;
 
-const POOL: usize = 256;
+#[path = "support/pool.rs"]
+mod pool;
 
-fn row_major(m: &nalgebra::Matrix3<f64>) -> [f64; 9] {
-    core::array::from_fn(|k| m[(k / 3, k % 3)])
-}
-
-fn c_state(x: &RigidBodyState) -> AerobatState {
-    AerobatState {
-        position_world: x.position_world.into(),
-        velocity_world: x.velocity_world.into(),
-        world_from_body: row_major(x.world_from_body.matrix()),
-        omega_body: x.omega_body.into(),
-    }
-}
-
-fn c_reference(r: &ReferenceSample) -> AerobatReference {
-    AerobatReference {
-        t: r.t,
-        position_derivatives: r.position_derivatives.map(Into::into),
-        world_from_reference: row_major(r.world_from_reference.matrix()),
-        omega_derivatives: r.omega_derivatives.map(Into::into),
-        specific_thrust: r.specific_thrust,
-        gravity_world: r.gravity_world.into(),
-        order: AEROBAT_ORDER_SNAP,
-    }
-}
+use pool::{POOL, c_reference, c_state};
 
 fn narrow_state(x: &AerobatState) -> AerobatStateF32 {
     AerobatStateF32 {
@@ -71,31 +46,11 @@ fn narrow_reference(r: &AerobatReference) -> AerobatReferenceF32 {
     }
 }
 
-fn pool() -> Vec<(AerobatState, AerobatReference)> {
-    let reference = FlatReference::new(
-        PaperCycloid::default(),
-        Heading::Velocity,
-        aerobat_core::standard_gravity(),
-    )
-    .expect("the paper's reference plans");
-    (0..POOL)
-        .map(|k| {
-            let s = k as f64;
-            let r = reference.sample(15.0 * s / POOL as f64).expect("regular");
-            let twist = aerobat_so3::rot_z(0.3 * (0.7 * s).sin());
-            let x = RigidBodyState::new(
-                r.position() + Vector3::new(0.3 * (0.3 * s).sin(), 0.2 * (0.5 * s).cos(), 0.1),
-                r.velocity() + Vector3::new(0.2 * (1.1 * s).sin(), 0.1, -0.1),
-                r.world_from_reference * twist,
-                twist.inverse() * r.omega_reference() + Vector3::new(0.2, -0.1, 0.1 * s.cos()),
-            );
-            (c_state(&x), c_reference(&r))
-        })
-        .collect()
-}
-
 fn bench_ffi(c: &mut Criterion) {
-    let pool = pool();
+    let pool: Vec<(AerobatState, AerobatReference)> = pool::pool()
+        .iter()
+        .map(|(x, r)| (c_state(x), c_reference(r)))
+        .collect();
     let single: Vec<_> = pool
         .iter()
         .map(|(x, r)| (narrow_state(x), narrow_reference(r)))

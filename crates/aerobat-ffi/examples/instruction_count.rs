@@ -21,39 +21,13 @@ use std::hint::black_box;
 use std::process::ExitCode;
 
 use aerobat_control::{DynamicFeedback, DynamicGains};
-use aerobat_core::{Controller, Reference, ReferenceSample, RigidBodyParams, RigidBodyState};
+use aerobat_core::{Controller, RigidBodyParams};
 use aerobat_ffi::*;
-use aerobat_flat::{FlatReference, Heading, PaperCycloid};
-use nalgebra::Vector3;
 
-const POOL: usize = 256;
+#[path = "../benches/support/pool.rs"]
+mod pool;
 
-fn row_major(m: &nalgebra::Matrix3<f64>) -> [f64; 9] {
-    core::array::from_fn(|k| m[(k / 3, k % 3)])
-}
-
-fn pool() -> Vec<(RigidBodyState, ReferenceSample)> {
-    let reference = FlatReference::new(
-        PaperCycloid::default(),
-        Heading::Velocity,
-        aerobat_core::standard_gravity(),
-    )
-    .expect("the paper's reference plans");
-    (0..POOL)
-        .map(|k| {
-            let s = k as f64;
-            let r = reference.sample(15.0 * s / POOL as f64).expect("regular");
-            let twist = aerobat_so3::rot_z(0.3 * (0.7 * s).sin());
-            let x = RigidBodyState::new(
-                r.position() + Vector3::new(0.3 * (0.3 * s).sin(), 0.2 * (0.5 * s).cos(), 0.1),
-                r.velocity() + Vector3::new(0.2 * (1.1 * s).sin(), 0.1, -0.1),
-                r.world_from_reference * twist,
-                twist.inverse() * r.omega_reference() + Vector3::new(0.2, -0.1, 0.1 * s.cos()),
-            );
-            (x, r)
-        })
-        .collect()
-}
+use pool::{POOL, c_reference, c_state};
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().collect();
@@ -62,7 +36,7 @@ fn main() -> ExitCode {
         eprintln!("usage: instruction_count ffi|rust <calls>");
         return ExitCode::from(2);
     };
-    let pool = pool();
+    let pool = pool::pool();
     match path.as_str() {
         "rust" => {
             let model = RigidBodyParams::diagonal(0.8, [0.005, 0.005, 0.009]).expect("valid");
@@ -81,25 +55,7 @@ fn main() -> ExitCode {
         "ffi" => {
             let c_pool: Vec<(AerobatState, AerobatReference)> = pool
                 .iter()
-                .map(|(x, r)| {
-                    (
-                        AerobatState {
-                            position_world: x.position_world.into(),
-                            velocity_world: x.velocity_world.into(),
-                            world_from_body: row_major(x.world_from_body.matrix()),
-                            omega_body: x.omega_body.into(),
-                        },
-                        AerobatReference {
-                            t: r.t,
-                            position_derivatives: r.position_derivatives.map(Into::into),
-                            world_from_reference: row_major(r.world_from_reference.matrix()),
-                            omega_derivatives: r.omega_derivatives.map(Into::into),
-                            specific_thrust: r.specific_thrust,
-                            gravity_world: r.gravity_world.into(),
-                            order: AEROBAT_ORDER_SNAP,
-                        },
-                    )
-                })
+                .map(|(x, r)| (c_state(x), c_reference(r)))
                 .collect();
             let mut config = core::mem::MaybeUninit::<AerobatConfig>::uninit();
             let mut controller = Box::new(AerobatController {
