@@ -27,5 +27,6 @@ pub use exactness::{
 pub use linear::{designed_error, linear_ode_solution};
 pub use loop_reference::LoopReference;
 pub use scenarios::{
-    InitialError, Scenario, fly, ideal_plant, loop_scenario, min_snap_scenario, paper_scenario,
+    InitialError, Scenario, fly, ideal_plant, loop_scenario, min_snap_scenario,
+    paper_dynamic_gains, paper_quasi_static_gains, paper_scenario, reference_params,
 };

@@ -3,6 +3,7 @@
 //! mass properties and gravity, the built-in scenarios (the paper's cycloid, the 2 g vertical
 //! loop, a minimum-snap course), and [`fly`], the real simulator's continuous-time closed loop.
 
+use aerobat_control::{DynamicGains, Pole, QuasiStaticGains};
 use aerobat_core::{
     Controller, Plant, Reference, ReferenceSample, RigidBodyParams, RigidBodyState,
 };
@@ -323,4 +324,28 @@ pub fn min_snap_scenario() -> Scenario {
         duration: end - start,
         error: InitialError::offset(Vector3::new(0.3, -0.2, 0.1), 0.5),
     }
+}
+
+/// The reference vehicle's mass properties (the paper's Σ: m = 0.8 kg,
+/// Θ = diag(0.005, 0.005, 0.009) kg·m²).
+#[must_use]
+pub fn reference_params() -> RigidBodyParams {
+    *IdealQuadrotor::reference().rigid_body()
+}
+
+/// The dynamic feedback's gains with every pole at −1.5 rad/s, the paper's choice.
+#[must_use]
+pub fn paper_dynamic_gains() -> DynamicGains {
+    DynamicGains::from_poles(&[Pole::Real(-1.5); 4], &[Pole::Real(-1.5); 2]).expect("stable poles")
+}
+
+/// The quasi-static feedback's gains with every pole at −1.5 rad/s, the paper's choice.
+#[must_use]
+pub fn paper_quasi_static_gains() -> QuasiStaticGains {
+    QuasiStaticGains::from_poles(
+        &[Pole::Real(-1.5); 2],
+        &[Pole::Real(-1.5); 4],
+        &[Pole::Real(-1.5); 2],
+    )
+    .expect("stable poles")
 }

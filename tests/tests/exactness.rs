@@ -27,20 +27,15 @@ use aerobat_control::{
     QuasiStaticGains, ScalarGains,
 };
 use aerobat_core::{Controller, ReferenceSample, RigidBodyParams, RigidBodyState};
-use aerobat_plant::IdealQuadrotor;
 use aerobat_testkit::SyntheticReference;
 use aerobat_tests::{
     InitialError, ROUNDING_FLOOR, Scenario, check_exactness, designed_dynamic_error,
     designed_error, designed_quasi_static_error, designed_quasi_static_integral_error,
     designed_twist, dynamic_initial_jet, fly, ideal_plant, linear_ode_solution, loop_scenario,
-    min_snap_scenario, paper_scenario,
+    min_snap_scenario, paper_dynamic_gains, paper_quasi_static_gains, paper_scenario,
+    reference_params,
 };
 use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
-
-/// The reference vehicle's mass properties.
-fn params() -> RigidBodyParams {
-    *IdealQuadrotor::reference().rigid_body()
-}
 
 /// A non-diagonal inertia, so that Θ and ω × Θω are exercised.
 fn skewed() -> RigidBodyParams {
@@ -142,31 +137,23 @@ const QUANTITIES: [&str; 2] = ["position", "twist"];
 
 /// All poles at −1.5 rad/s.
 fn dynamic_law() -> DynamicFeedback {
-    let gains = DynamicGains::from_poles(&[Pole::Real(-1.5); 4], &[Pole::Real(-1.5); 2])
-        .expect("stable poles");
-    DynamicFeedback::new(params(), gains)
+    DynamicFeedback::new(reference_params(), paper_dynamic_gains())
 }
 
 /// All poles at −1.5 rad/s.
 fn quasi_static_law() -> QuasiStaticFeedback {
-    let gains = QuasiStaticGains::from_poles(
-        &[Pole::Real(-1.5); 2],
-        &[Pole::Real(-1.5); 4],
-        &[Pole::Real(-1.5); 2],
-    )
-    .expect("stable poles");
-    QuasiStaticFeedback::new(params(), gains)
+    QuasiStaticFeedback::new(reference_params(), paper_quasi_static_gains())
 }
 
 fn check_dynamic(label: &str, scenario: &Scenario) {
     check_exactness(label, QUANTITIES, ROUNDING_FLOOR, |dt| {
-        dynamic_deviation(scenario, params(), dynamic_law(), dt)
+        dynamic_deviation(scenario, reference_params(), dynamic_law(), dt)
     });
 }
 
 fn check_quasi_static(label: &str, scenario: &Scenario, rounding_floor: f64) {
     check_exactness(label, QUANTITIES, rounding_floor, |dt| {
-        quasi_static_deviation(scenario, params(), quasi_static_law(), dt)
+        quasi_static_deviation(scenario, reference_params(), quasi_static_law(), dt)
     });
 }
 
@@ -411,13 +398,13 @@ fn integral_dynamic_deviation(
 ) -> [f64; 2] {
     let gains = IntegralDynamicGains::from_poles(&[Pole::Real(-1.5); 5], &[Pole::Real(-1.5); 3])
         .expect("stable poles");
-    let mut law = IntegralDynamicFeedback::new(params(), gains);
+    let mut law = IntegralDynamicFeedback::new(reference_params(), gains);
     if let Some(kind) = estimator {
         law = law.with_estimator(Estimator::with_default_poles(kind));
     }
     max_deviation(
         scenario,
-        params(),
+        reference_params(),
         law,
         dt,
         Frame::World,
@@ -444,14 +431,14 @@ fn integral_quasi_static_deviation(
         &[Pole::Real(-1.5); 3],
     )
     .expect("stable poles");
-    let mut law = IntegralQuasiStaticFeedback::new(params(), gains);
+    let mut law = IntegralQuasiStaticFeedback::new(reference_params(), gains);
     if let Some(kind) = estimator {
         law = law.with_estimator(Estimator::with_default_poles(kind));
     }
     let lateral = gains.lateral();
     max_deviation(
         scenario,
-        params(),
+        reference_params(),
         law,
         dt,
         Frame::Reference,

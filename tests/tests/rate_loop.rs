@@ -13,34 +13,18 @@
 //! cargo test -p aerobat-tests --test rate_loop -- --nocapture
 //! ```
 
-use aerobat_control::{DynamicFeedback, DynamicGains, Pole, QuasiStaticFeedback, QuasiStaticGains};
-use aerobat_core::{Controller, Reference, RigidBodyParams};
+use aerobat_control::{DynamicFeedback, QuasiStaticFeedback};
+use aerobat_core::{Controller, Reference};
 use aerobat_plant::Quadrotor;
 use aerobat_sim::{SimConfig, Simulation, TraceRow};
 use aerobat_tests::rate_loop::RateLoop;
 use aerobat_tests::{
-    Scenario, designed_dynamic_error, designed_quasi_static_error, loop_scenario, paper_scenario,
+    Scenario, designed_dynamic_error, designed_quasi_static_error, loop_scenario,
+    paper_dynamic_gains, paper_quasi_static_gains, paper_scenario, reference_params,
 };
 use nalgebra::Vector3;
 
 const TIME_CONSTANTS: [f64; 4] = [0.010, 0.020, 0.030, 0.040];
-
-fn params() -> RigidBodyParams {
-    *Quadrotor::reference().params().rigid_body()
-}
-
-fn dynamic_gains() -> DynamicGains {
-    DynamicGains::from_poles(&[Pole::Real(-1.5); 4], &[Pole::Real(-1.5); 2]).expect("stable")
-}
-
-fn quasi_static_gains() -> QuasiStaticGains {
-    QuasiStaticGains::from_poles(
-        &[Pole::Real(-1.5); 2],
-        &[Pole::Real(-1.5); 4],
-        &[Pole::Real(-1.5); 2],
-    )
-    .expect("stable")
-}
 
 /// The trace, or the run's error (a lagged loop can reach a singular set the law stops at).
 fn fly<C: Controller>(scenario: &Scenario, controller: C) -> Result<Vec<TraceRow>, String> {
@@ -87,10 +71,10 @@ fn outcome(
 ) -> Result<Outcome, String> {
     let r0 = scenario.reference.sample(scenario.t0).expect("t0");
     let x0 = scenario.initial_state(&r0);
-    let params = params();
+    let params = reference_params();
     let rows = match law {
         Law::Dynamic => {
-            let law = DynamicFeedback::new(params, dynamic_gains());
+            let law = DynamicFeedback::new(params, paper_dynamic_gains());
             let xi0 = law.initial_state(scenario.t0, &x0, &r0);
             let rows = fly(
                 scenario,
@@ -105,7 +89,7 @@ fn outcome(
                 .iter()
                 .map(|row| {
                     let d = designed_dynamic_error(
-                        &dynamic_gains(),
+                        &paper_dynamic_gains(),
                         &x0,
                         &xi0,
                         &r0,
@@ -122,7 +106,7 @@ fn outcome(
         Law::QuasiStatic => fly(
             scenario,
             RateLoop {
-                law: QuasiStaticFeedback::new(params, quasi_static_gains()),
+                law: QuasiStaticFeedback::new(params, paper_quasi_static_gains()),
                 params,
                 time_constant,
                 feed_forward,
@@ -132,8 +116,12 @@ fn outcome(
     let deviation = rows
         .iter()
         .map(|row| {
-            let d =
-                designed_quasi_static_error(&quasi_static_gains(), &x0, &r0, row.t - scenario.t0);
+            let d = designed_quasi_static_error(
+                &paper_quasi_static_gains(),
+                &x0,
+                &r0,
+                row.t - scenario.t0,
+            );
             (row.position_error_reference - d).amax()
         })
         .fold(0.0, f64::max);

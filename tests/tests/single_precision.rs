@@ -13,36 +13,19 @@
 //! ```
 
 use aerobat_control::{
-    DynamicFeedback, DynamicFeedbackOf, DynamicGains, Estimator, EstimatorKind,
-    IntegralDynamicFeedbackOf, IntegralDynamicGains, Pole, QuasiStaticFeedback,
-    QuasiStaticFeedbackOf, QuasiStaticGains,
+    DynamicFeedback, DynamicFeedbackOf, Estimator, EstimatorKind, IntegralDynamicFeedbackOf,
+    IntegralDynamicGains, Pole, QuasiStaticFeedback, QuasiStaticFeedbackOf,
 };
-use aerobat_core::{Controller, Reference, RigidBodyParams};
+use aerobat_core::{Controller, Reference};
 use aerobat_plant::Quadrotor;
 use aerobat_sim::{SimConfig, Simulation, TraceRow};
 use aerobat_tests::single::Single;
 use aerobat_tests::{
     Scenario, designed_error, designed_quasi_static_error, designed_twist, dynamic_initial_jet,
-    loop_scenario, paper_scenario, twist_initial,
+    loop_scenario, paper_dynamic_gains, paper_quasi_static_gains, paper_scenario, reference_params,
+    twist_initial,
 };
 use nalgebra::{Vector2, Vector3};
-
-fn params() -> RigidBodyParams {
-    *Quadrotor::reference().params().rigid_body()
-}
-
-fn dynamic_gains() -> DynamicGains {
-    DynamicGains::from_poles(&[Pole::Real(-1.5); 4], &[Pole::Real(-1.5); 2]).expect("stable")
-}
-
-fn quasi_static_gains() -> QuasiStaticGains {
-    QuasiStaticGains::from_poles(
-        &[Pole::Real(-1.5); 2],
-        &[Pole::Real(-1.5); 4],
-        &[Pole::Real(-1.5); 2],
-    )
-    .expect("stable")
-}
 
 /// The trace of `controller` flying `scenario` continuous-time at dt = 1e-3, or sampled-data at
 /// `control_period`.
@@ -75,7 +58,7 @@ fn fly<C: Controller>(
 
 /// Max |d − d_designed| (m) and |δ − δ_designed| (rad) of a dynamic-law trace from ξ(0).
 fn dynamic_deviation(scenario: &Scenario, rows: &[TraceRow], xi0: &Vector2<f64>) -> (f64, f64) {
-    let gains = dynamic_gains();
+    let gains = paper_dynamic_gains();
     let r0 = scenario.reference.sample(scenario.t0).expect("t0");
     let x0 = scenario.initial_state(&r0);
     let jet = dynamic_initial_jet(&x0, xi0, &r0);
@@ -94,7 +77,7 @@ fn dynamic_deviation(scenario: &Scenario, rows: &[TraceRow], xi0: &Vector2<f64>)
 
 /// Max |d̄ − d̄_designed| and |δ − δ_designed| of a quasi-static trace.
 fn quasi_static_deviation(scenario: &Scenario, rows: &[TraceRow]) -> (f64, f64) {
-    let gains = quasi_static_gains();
+    let gains = paper_quasi_static_gains();
     let r0 = scenario.reference.sample(scenario.t0).expect("t0");
     let x0 = scenario.initial_state(&r0);
     rows.iter().fold((0.0, 0.0), |(p, w), row| {
@@ -143,10 +126,10 @@ fn assert_single_floor(label: &str, double: (f64, f64), single: (f64, f64), boun
 }
 
 fn check_dynamic(scenario: &Scenario, bound: f64) {
-    let params = params();
+    let params = reference_params();
     let r0 = scenario.reference.sample(scenario.t0).expect("t0");
-    let double = DynamicFeedback::new(params, dynamic_gains());
-    let single = Single(DynamicFeedbackOf::<f32>::new(params, dynamic_gains()));
+    let double = DynamicFeedback::new(params, paper_dynamic_gains());
+    let single = Single(DynamicFeedbackOf::<f32>::new(params, paper_dynamic_gains()));
     let x0 = scenario.initial_state(&r0);
     let xi0_double = double.initial_state(scenario.t0, &x0, &r0);
     let xi0_single = single.initial_state(scenario.t0, &x0, &r0).0.map(f64::from);
@@ -176,11 +159,11 @@ fn check_dynamic(scenario: &Scenario, bound: f64) {
 }
 
 fn check_quasi_static(scenario: &Scenario, bound: f64) {
-    let params = params();
-    let double = QuasiStaticFeedback::new(params, quasi_static_gains());
+    let params = reference_params();
+    let double = QuasiStaticFeedback::new(params, paper_quasi_static_gains());
     let single = Single(QuasiStaticFeedbackOf::<f32>::new(
         params,
-        quasi_static_gains(),
+        paper_quasi_static_gains(),
     ));
     let rows_double = fly(scenario, double, None);
     let rows_single = fly(scenario, single, None);
@@ -240,7 +223,7 @@ fn the_f32_integral_law_with_the_estimator_is_the_designed_ode_to_single_precisi
     let gains = IntegralDynamicGains::from_poles(&[Pole::Real(-1.5); 5], &[Pole::Real(-1.5); 3])
         .expect("stable poles");
     let law = Single(
-        IntegralDynamicFeedbackOf::<f32>::new(params(), gains)
+        IntegralDynamicFeedbackOf::<f32>::new(reference_params(), gains)
             .with_estimator(Estimator::with_default_poles(EstimatorKind::Both)),
     );
     let r0 = scenario.reference.sample(scenario.t0).expect("t0");
