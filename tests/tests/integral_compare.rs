@@ -11,6 +11,7 @@
 
 use aerobat::scenario::{BUILTIN, ModelSpec, Overrides, Prepared, Scenario, short};
 use aerobat_control::{ControllerConfig, ControllerKind, EstimatorConfig, EstimatorKind};
+use aerobat_core::ControlError;
 use aerobat_sim::TraceRow;
 
 /// A law as the table flies it.
@@ -101,19 +102,20 @@ fn fly(scenario: &Scenario, kind: ControllerKind, variant: Variant, mismatch: bo
             last: *errors.last().expect("a completed flight has rows"),
         },
         Err(e) => {
-            // The innermost cause names the singular set or the check that stopped it.
+            // The singular set the law met, or else the innermost cause.
             let mut cause: &dyn std::error::Error = e;
-            while let Some(source) = cause.source() {
-                cause = source;
+            let mut why = None;
+            loop {
+                if let Some(ControlError::Singular { singularity, .. }) = cause.downcast_ref() {
+                    why = Some(singularity.to_string());
+                }
+                match cause.source() {
+                    Some(source) => cause = source,
+                    None => break,
+                }
             }
-            let why = cause.to_string();
-            let why = why.split(" (margin").next().unwrap_or(&why);
-            // "singular configuration: thrust axis orthogonal … (D_zz = 0)" → "D_zz = 0".
-            let why = why
-                .strip_suffix(')')
-                .and_then(|w| w.rsplit_once('('))
-                .map_or(why, |(_, label)| label);
-            Outcome::Stopped(format!("stops at {} s ({why})", short(report.t_end)))
+            let why = why.unwrap_or_else(|| cause.to_string());
+            Outcome::Stopped(format!("stops at {} s: {why}", short(report.t_end)))
         }
     }
 }
